@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(droptort VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DROPTORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DROPTORT_NATIVE "Tune for the build machine's instruction set (-march=native)" OFF)
+option(DROPTORT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DROPTORT_BUILD_BENCH "Build droptort_bench (Google Benchmark)" ON)
+
+# Results must not depend on the instruction set or the optimiser's choices:
+# FMA contraction changes the bits of every force evaluation, so it is off in every build.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+if(DROPTORT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(DROPTORT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# Git hash for provenance in written files.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE DROPTORT_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DROPTORT_GIT_HASH)
+  set(DROPTORT_GIT_HASH "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(objectives)
+add_subdirectory(search)
+add_subdirectory(experiments)
+
+if(DROPTORT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

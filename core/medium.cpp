@@ -1,0 +1,38 @@
+#include "core/medium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/input_error.hpp"
+
+namespace droptort {
+
+double Medium::max_radius() const {
+    double r = 0.0;
+    for (const Grain& g : grains) r = std::max(r, g.r);
+    return r;
+}
+
+void Medium::validate() const {
+    auto bad = [](const std::string& field, const std::string& range, double v) {
+        std::ostringstream s;
+        s.precision(17);
+        s << "must be " << range << " (got " << v << ")";
+        throw InputError(field, s.str());
+    };
+    const double W = domain.width, H = domain.height;
+    if (!(std::isfinite(W) && W > 0.0 && W <= 1e6)) bad("domain.width", "in (0, 1e6]", W);
+    if (!(std::isfinite(H) && H > 0.0 && H <= 1e6)) bad("domain.height", "in (0, 1e6]", H);
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+        const Grain& g = grains[i];
+        const std::string at = "grains[" + std::to_string(i) + "]";
+        // A grain wider than half the period would overlap its own image.
+        if (!(std::isfinite(g.r) && g.r > 0.0 && g.r < 0.5 * std::min(W, H)))
+            bad(at + ".r", "in (0, min(width, height)/2)", g.r);
+        if (!(std::isfinite(g.x) && g.x >= 0.0 && g.x <= W)) bad(at + ".x", "in [0, width]", g.x);
+        if (!(std::isfinite(g.y) && g.y >= 0.0 && g.y <= H)) bad(at + ".y", "in [0, height]", g.y);
+    }
+}
+
+}  // namespace droptort

@@ -1,0 +1,171 @@
+#include "core/simulation.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/droplet.hpp"
+#include "core/forces.hpp"
+#include "core/integrator.hpp"
+
+namespace droptort {
+
+const char* to_string(Status s) {
+    switch (s) {
+        case Status::exited: return "exited";
+        case Status::stuck: return "stuck";
+        case Status::failed: return "failed";
+    }
+    return "failed";
+}
+
+namespace {
+
+// Length of the part of segment a -> b with 0 <= y <= H.
+double clipped_length(double ax, double ay, double bx, double by, double H) {
+    const double dx = bx - ax, dy = by - ay;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const bool a_in = ay >= 0.0 && ay <= H, b_in = by >= 0.0 && by <= H;
+    if (a_in && b_in) return len;
+    if (dy == 0.0) return 0.0;
+    // Parameter range of the segment inside the band.
+    double t0 = (0.0 - ay) / dy, t1 = (H - ay) / dy;
+    if (t0 > t1) std::swap(t0, t1);
+    t0 = std::max(t0, 0.0);
+    t1 = std::min(t1, 1.0);
+    return t1 > t0 ? len * (t1 - t0) : 0.0;
+}
+
+void centre_of_mass(const Droplet& d, double& cx, double& cy) {
+    double sx = 0.0, sy = 0.0;
+    const int n = d.n();
+    for (int i = 0; i < n; ++i) {
+        sx += d.x[i];
+        sy += d.y[i];
+    }
+    cx = sx / n;
+    cy = sy / n;
+}
+
+}  // namespace
+
+double start_height(const Medium& m, const SimParams& p) {
+    return m.domain.height + m.max_radius() + 1.6 * p.R0;
+}
+
+double equilibrium_area(const SimParams& p) {
+    SimParams q = p;
+    q.gravity_x = q.gravity_y = 0.0;
+    Droplet d = make_droplet(q, 0.0, 0.0);
+    compute_forces(q, d);
+    const long total = std::lround(0.05 / q.dt), tail = std::max(1L, std::lround(0.01 / q.dt));
+    double sum = 0.0;
+    for (long s = 0; s < total; ++s) {
+        const ForceReport rep = verlet_step(q, nullptr, Broadphase::grid, d, nullptr);
+        if (s >= total - tail) sum += rep.area;
+    }
+    return sum / static_cast<double>(tail);
+}
+
+DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,
+                               const SimOptions& opt) {
+    DropletResult res;
+    res.x0 = x0;
+    res.reference_area = opt.reference_area;
+    const double H = m.domain.height;
+    const double y0 = opt.start_y != 0.0 ? opt.start_y : start_height(m, p);
+    Droplet d = make_droplet(p, x0, y0);
+    std::vector<std::uint8_t> touched(m.grains.size() + 1, 0);
+    compute_forces(p, d);
+
+    const double blowup = p.blowup_area * std::numbers::pi * p.R0 * p.R0;
+    const long max_steps = std::lround(p.max_time / p.dt);
+    double cx, cy;
+    centre_of_mass(d, cx, cy);
+    double sx = cx, sy = cy;  // last path sample
+    double ref_y = cy, ref_t = 0.0;
+    double area_min = INFINITY, area_max = -INFINITY;
+    if (opt.record_path) res.path.push_back({0.0, cx, cy});
+    double path = 0.0;
+    long s = 0;
+    res.status = Status::stuck;
+    for (;;) {
+        const ForceReport rep = verlet_step(p, &grid, opt.broadphase, d, touched.data());
+        ++s;
+        const double t = static_cast<double>(s) * p.dt;
+        res.pressure_clamps += rep.clamped ? 1 : 0;
+        centre_of_mass(d, cx, cy);
+        if (!std::isfinite(rep.area) || !std::isfinite(cx) || !std::isfinite(cy)) {
+            res.status = Status::failed;
+            res.reason = "non-finite state at step " + std::to_string(s);
+            break;
+        }
+        if (rep.area > blowup) {
+            res.status = Status::failed;
+            res.reason = "blow-up: enclosed area above blowup_area * pi R0^2 at step " + std::to_string(s);
+            break;
+        }
+        if (cy >= 0.0 && cy <= H) {
+            area_min = std::min(area_min, rep.area);
+            area_max = std::max(area_max, rep.area);
+        }
+        if (opt.record_area_every > 0 && s % opt.record_area_every == 0)
+            res.area.push_back({t, cy, rep.area});
+        const bool exited = cy < 0.0;
+        if (exited || s % p.path_sample_interval == 0) {
+            path += clipped_length(sx, sy, cx, cy, H);
+            sx = cx;
+            sy = cy;
+            if (opt.record_path) res.path.push_back({t, cx, cy});
+        }
+        if (exited) {
+            res.status = Status::exited;
+            break;
+        }
+        if (cy < ref_y - p.stuck_drop) {
+            ref_y = cy;
+            ref_t = t;
+        } else if (t - ref_t > p.stuck_window) {
+            res.reason = "no progress: centre did not descend " + std::to_string(p.stuck_drop) +
+                         " within " + std::to_string(p.stuck_window) + " time units";
+            break;
+        }
+        if (s >= max_steps) {
+            res.reason = "time cap max_time reached";
+            break;
+        }
+    }
+    res.steps = s;
+    res.sim_time = static_cast<double>(s) * p.dt;
+    res.path_length = path;
+    res.tortuosity = res.status == Status::failed ? NAN : path / H;
+    res.area_min = std::isfinite(area_min) ? area_min : 0.0;
+    res.area_max = std::isfinite(area_max) ? area_max : 0.0;
+    for (std::size_t g = 0; g < m.grains.size(); ++g)
+        if (touched[g]) res.touched_grains.push_back(static_cast<int>(g));
+    if (opt.record_path) {
+        res.ring_x = d.x;
+        res.ring_y = d.y;
+    }
+    return res;
+}
+
+std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
+                                             std::span<const double> x0s, const SimOptions& opt) {
+    p.validate();
+    const GrainGrid grid = build_grain_grid(m);
+    SimOptions o = opt;
+    if (o.measure_area_ratio && o.reference_area == 0.0) o.reference_area = equilibrium_area(p);
+    std::vector<DropletResult> out(x0s.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x0s.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i)
+                              out[i] = simulate_droplet(m, grid, p, x0s[i], o);
+                      });
+    return out;
+}
+
+}  // namespace droptort

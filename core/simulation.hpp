@@ -1,0 +1,41 @@
+#pragma once
+// The simulation loop composing the kernels, and the many-droplets entry point that sweeps,
+// objectives and the CLI call.
+#include <span>
+#include <vector>
+
+#include "core/collisions.hpp"
+#include "core/droplet_result.hpp"
+#include "core/grain_grid.hpp"
+#include "core/medium.hpp"
+#include "core/sim_params.hpp"
+
+namespace droptort {
+
+struct SimOptions {
+    bool record_path = false;     // keep the sampled centre-of-mass path and the final ring
+    int record_area_every = 0;    // > 0: keep (t, y_com, S) every this many steps
+    bool measure_area_ratio = false;  // compute S0 so area_min/max can be reported as S/S0
+    double reference_area = 0.0;  // S0 if already known (0: compute when needed)
+    Broadphase broadphase = Broadphase::grid;
+    double start_y = 0.0;         // 0: the default start height, start_height()
+};
+
+// Default start: centre at H + r_max + 1.6 R0, above every grain (DESIGN §3).
+double start_height(const Medium& m, const SimParams& p);
+
+// S0: the free-fall equilibrium area. Uniform gravity does not deform the ring, so this
+// relaxes the ring without gravity for 0.05 time units and averages the last 0.01.
+double equilibrium_area(const SimParams& p);
+
+// One droplet from x0 at rest. Allocates only at the start (and for recordings).
+DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,
+                               const SimOptions& opt = {});
+
+// Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
+// depends only on its own start: the same bits for any thread count.
+std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
+                                             std::span<const double> x0s,
+                                             const SimOptions& opt = {});
+
+}  // namespace droptort

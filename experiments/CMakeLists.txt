@@ -1,0 +1,12 @@
+add_library(droptort_experiments STATIC
+  file_io.cpp generate_command.cpp medium_options.cpp render.cpp simulate_command.cpp version.cpp)
+target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO)
+target_compile_definitions(droptort_experiments PRIVATE
+  DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
+
+add_executable(droptort main.cpp)
+target_link_libraries(droptort PRIVATE droptort_experiments)
+
+if(DROPTORT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,58 @@
+// droptort_bench: cost of the simulation kernel per point-step (not part of ctest).
+//   build/release/experiments/bench/droptort_bench --benchmark_counters_tabular=true
+// Media: overlapping discs at porosity 0.7, r = 0.05 (about 45 grains) and r = 0.02 (about 284).
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "core/grain_grid.hpp"
+#include "core/media_generators.hpp"
+#include "core/simulation.hpp"
+
+namespace {
+
+using namespace droptort;
+
+Medium bench_medium(double radius) {
+    MediumSpec s;
+    s.porosity = 0.7;
+    s.radius = radius;
+    s.seed = 1;
+    return generate_medium(s);
+}
+
+// One droplet per iteration from a cycle of 16 starts, through the grid or brute force.
+void run(benchmark::State& state, double radius, Broadphase mode) {
+    const Medium m = bench_medium(radius);
+    const GrainGrid grid = build_grain_grid(m);
+    const SimParams p;
+    SimOptions opt;
+    opt.broadphase = mode;
+    double point_steps = 0.0, droplets = 0.0;
+    int k = 0;
+    for (auto _ : state) {
+        const double x0 = 0.05 + 0.9 * (k++ % 16) / 16.0;
+        const DropletResult r = simulate_droplet(m, grid, p, x0, opt);
+        benchmark::DoNotOptimize(r.tortuosity);
+        point_steps += static_cast<double>(r.steps) * p.np;
+        droplets += 1.0;
+    }
+    state.counters["grains"] = static_cast<double>(m.grains.size());
+    state.counters["ns_per_point_step"] =
+        benchmark::Counter(point_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["droplets_per_s"] = benchmark::Counter(droplets, benchmark::Counter::kIsRate);
+}
+
+void BM_kernel_45(benchmark::State& s) { run(s, 0.05, Broadphase::grid); }
+void BM_kernel_284(benchmark::State& s) { run(s, 0.02, Broadphase::grid); }
+void BM_bruteforce_45(benchmark::State& s) { run(s, 0.05, Broadphase::brute_force); }
+void BM_bruteforce_284(benchmark::State& s) { run(s, 0.02, Broadphase::brute_force); }
+
+BENCHMARK(BM_kernel_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_kernel_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_bruteforce_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_bruteforce_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

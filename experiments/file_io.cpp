@@ -1,0 +1,75 @@
+#include "experiments/file_io.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/input_error.hpp"
+
+namespace droptort {
+
+namespace fs = std::filesystem;
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(what, "cannot read '" + path + "': is a directory");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(what, "cannot read '" + path + "': " + std::strerror(errno));
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) throw InputError(what, "cannot read '" + path + "': read error");
+    return s.str();
+}
+
+nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+    const std::string text = read_text_file(path, what);
+    try {
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        std::string msg = e.what();
+        if (auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
+        throw InputError(what, "'" + path + "' is not valid JSON: " + msg);
+    }
+}
+
+PendingFile::PendingFile(fs::path dest) : dest_(std::move(dest)) {
+    temp_ = dest_;
+    temp_ += ".tmp." + std::to_string(::getpid());
+}
+
+PendingFile::~PendingFile() {
+    if (!committed_) {
+        std::error_code ec;
+        fs::remove(temp_, ec);
+    }
+}
+
+void PendingFile::write(const std::string& content) {
+    std::ofstream out(temp_, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write '" + temp_.string() + "': " + std::strerror(errno));
+}
+
+void PendingFile::commit() {
+    std::error_code ec;
+    fs::rename(temp_, dest_, ec);
+    if (ec) throw std::runtime_error("cannot move result into '" + dest_.string() + "': " + ec.message());
+    committed_ = true;
+}
+
+void prepare_output(const std::string& path, const std::string& flag) {
+    if (path.empty()) throw InputError(flag, "needs a file name");
+    const fs::path p(path);
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) throw InputError(flag, "'" + path + "' is a directory, expected a file name");
+    if (p.has_parent_path()) {
+        fs::create_directories(p.parent_path(), ec);
+        if (ec) throw InputError(flag, "cannot create folder '" + p.parent_path().string() + "': " + ec.message());
+    }
+}
+
+}  // namespace droptort

@@ -1,0 +1,38 @@
+#pragma once
+// Files as the CLI sees them: reading with one-line errors, atomic writes (temp + rename),
+// so an interrupted or failed command never leaves a half-written result behind.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace droptort {
+
+// Throws InputError("<what>", "cannot read '<path>': <reason>").
+std::string read_text_file(const std::string& path, const std::string& what);
+// Parses a JSON file; malformed JSON is an InputError naming the file and position.
+nlohmann::json read_json_file(const std::string& path, const std::string& what);
+
+// A file written next to its destination and renamed into place by commit(). Destroying an
+// uncommitted one removes the temporary, so nothing half-written survives an error.
+class PendingFile {
+public:
+    explicit PendingFile(std::filesystem::path dest);
+    ~PendingFile();
+    PendingFile(const PendingFile&) = delete;
+    PendingFile& operator=(const PendingFile&) = delete;
+
+    const std::filesystem::path& temp_path() const { return temp_; }
+    void write(const std::string& content);  // writes the whole temporary file
+    void commit();                           // rename onto the destination
+
+private:
+    std::filesystem::path dest_, temp_;
+    bool committed_ = false;
+};
+
+// Output destination check before any work: the parent folder is created, the name must not
+// be a directory. Throws InputError naming the flag.
+void prepare_output(const std::string& path, const std::string& flag);
+
+}  // namespace droptort

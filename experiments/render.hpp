@@ -1,0 +1,21 @@
+#pragma once
+// Pictures of a medium and droplets (Cairo PNG): grains, centre-of-mass paths, final rings.
+#include <string>
+#include <vector>
+
+#include "core/droplet_result.hpp"
+#include "core/medium.hpp"
+
+namespace droptort {
+
+struct RenderOptions {
+    int width_px = 700;       // pixels across the domain width
+    std::string title;        // drawn top left when not empty
+};
+
+// Writes a PNG to 'path' (directly; callers wanting atomicity pass a temporary path).
+// Grains the droplets touched are shaded darker; paths are wrapped into the periodic frame.
+void render_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
+                double start_y, const RenderOptions& opt = {});
+
+}  // namespace droptort

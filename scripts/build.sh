@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures (once) and builds one CMake preset: scripts/build.sh [release|native|debug]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset="${1:-release}"
+[ -f "build/$preset/build.ninja" ] || cmake --preset "$preset"
+cmake --build --preset "$preset"

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs the Debian packages droptort needs, only those that are missing.
+# Usage: scripts/deps.sh [extra-package ...]
+set -euo pipefail
+packages=(
+  cmake g++ ninja-build pkg-config git
+  libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev
+  "$@"
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "droptort: installing missing packages: ${missing[*]}" >&2
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+# Package lists may be stale or absent on a fresh machine: update once if the install fails.
+$sudo apt-get install -y --no-install-recommends "${missing[@]}" ||
+  { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }

@@ -1,0 +1,125 @@
+// The droptort command line as a user runs it: exit codes, one-line errors, no partial files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/json_io.hpp"
+#include "core/simulation.hpp"
+
+namespace droptort {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+    int code;
+    std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("droptort_cli_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+    static std::string slurp(const std::string& p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+    CliRun run(const std::string& args) const {
+        const std::string cmd = std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") + " 2>" + path("stderr");
+        const int status = std::system(cmd.c_str());
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(path("stdout")), slurp(path("stderr"))};
+    }
+    // Bad input: exit 2, exactly one line on stderr naming 'needle', and no output file.
+    void expect_rejected(const std::string& args, const std::string& needle) const {
+        const CliRun r = run(args + " --out " + path("out.json"));
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\nstderr: " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(path("out.json"))) << args;
+        for (const auto& e : fs::directory_iterator(dir_))
+            EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    }
+
+    fs::path dir_;
+};
+
+TEST_F(Cli, GenerateThenSimulateReproducesTheLibrary) {
+    CliRun g = run("generate --porosity 0.7 --seed 3 --out " + path("m.json") + " --png " + path("m.png"));
+    ASSERT_EQ(g.code, 0) << g.err;
+    EXPECT_TRUE(fs::exists(path("m.png")));
+    const Medium m = medium_from_json(nlohmann::json::parse(slurp(path("m.json"))));
+    EXPECT_EQ(m.generator.seed, 3u);
+
+    CliRun s = run("simulate --medium " + path("m.json") + " --x0 0.4 --threads 1 --out " + path("r.json") +
+                " --png " + path("r.png") + " --path");
+    ASSERT_EQ(s.code, 0) << s.err;
+    EXPECT_TRUE(fs::exists(path("r.png")));
+    const auto j = nlohmann::json::parse(slurp(path("r.json")));
+    const double x0[] = {0.4};
+    const DropletResult direct = simulate_droplets(m, SimParams{}, x0)[0];
+    EXPECT_EQ(j["tortuosity"].get<double>(), direct.tortuosity);  // bit for bit through the file
+    EXPECT_EQ(j["steps"].get<long>(), direct.steps);
+    EXPECT_FALSE(j["path"].empty());
+}
+
+TEST_F(Cli, SimulateByPorosityAndGlobalFlagsAfterTheSubcommand) {
+    CliRun s = run("simulate --porosity 0.8 --seed 2 --quiet --threads 2 --out " + path("r.json"));
+    ASSERT_EQ(s.code, 0) << s.err;
+    EXPECT_TRUE(s.out.empty());
+    EXPECT_EQ(nlohmann::json::parse(slurp(path("r.json")))["schema"], "droptort.result/1");
+}
+
+TEST_F(Cli, NonOverlappingUnreachableIsAnInputError) {
+    expect_rejected("generate --porosity 0.2 --non-overlapping", "cannot reach porosity");
+}
+
+TEST_F(Cli, BadInputsExit2AndWriteNothing) {
+    write("malformed.json", "{\"schema\": \"droptort.medium/1\", \"grains\": [");
+    write("unknown.json", R"({"schema": "droptort.medium/1", "domain": {"width": 1, "height": 1},
+                           "grains": [], "colour": "red"})");
+    write("negative.json", R"({"schema": "droptort.medium/1", "domain": {"width": 1, "height": 1},
+                            "grains": [{"x": 0.5, "y": 0.5, "r": -0.1}]})");
+    write("np2.json", R"({"np": 2})");
+    write("dt0.json", R"({"dt": 0})");
+    expect_rejected("simulate --medium " + path("malformed.json"), "not valid JSON");
+    expect_rejected("simulate --medium " + path("unknown.json"), "colour: unknown key");
+    expect_rejected("simulate --medium " + path("negative.json"), "grains[0].r: must be in (0");
+    expect_rejected("simulate --porosity 0.7 --params " + path("np2.json"), "np: must be an integer in [3");
+    expect_rejected("simulate --porosity 0.7 --params " + path("dt0.json"), "dt: must be in (0");
+    expect_rejected("simulate --medium " + path("missing.json"), "cannot read");
+    expect_rejected("generate --porosity 1.5", "--porosity: must be in (0, 1)");
+    expect_rejected("generate --porosity 0", "--porosity: must be in (0, 1)");
+    expect_rejected("generate --porosity 0.7 --radius -0.05", "--radius: must be in (0");
+    expect_rejected("generate --radius 0.05", "--porosity: is required");
+    expect_rejected("simulate --porosity 0.7 --x0 3", "--x0: must be in [0, width]");
+    expect_rejected("generate --porosity 0.7 --bogus", "bogus");
+    expect_rejected("generate --porosity abc", "porosity");
+}
+
+TEST_F(Cli, VersionAndHelpExitZero) {
+    EXPECT_EQ(run("--version").code, 0);
+    const CliRun h = run("simulate --help");
+    EXPECT_EQ(h.code, 0);
+    EXPECT_NE(h.out.find("--medium"), std::string::npos);
+    EXPECT_EQ(run("").code, 2);  // a subcommand is required
+}
+
+}  // namespace
+}  // namespace droptort

@@ -1,0 +1,27 @@
+#pragma once
+// Small builders shared by the tests.
+#include <vector>
+
+#include "core/media_generators.hpp"
+#include "core/medium.hpp"
+
+namespace droptort::test {
+
+inline Medium medium_of(std::vector<Grain> grains, bool periodic = true) {
+    Medium m;
+    m.domain.periodic_x = periodic;
+    m.grains = std::move(grains);
+    return m;
+}
+
+inline Medium random_medium(double porosity, std::uint64_t seed, double radius = 0.05,
+                            bool overlapping = true) {
+    MediumSpec s;
+    s.porosity = porosity;
+    s.seed = seed;
+    s.radius = radius;
+    s.overlapping = overlapping;
+    return generate_medium(s);
+}
+
+}  // namespace droptort::test
