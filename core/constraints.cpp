@@ -1,5 +1,6 @@
 #include "core/constraints.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace droptort {
@@ -13,25 +14,32 @@ void apply_stretch_constraints(const SimParams& p, Droplet& d) {
     const double* d0 = d.d0.data();
     const double limit = 1.0 + p.max_stretch;
     const double inv_dt = 1.0 / p.dt;
+    // The passes are a serial chain (spring i moves the point spring i+1 starts from), so
+    // the cost is its latency: the shared point is carried in registers instead of going
+    // through memory, and the over-limit test is branch-free (s = 0 leaves a spring as it
+    // is, bit for bit) because whether a spring is over the limit is unpredictable.
     for (int pass = 0; pass < p.constraint_passes; ++pass) {
+        double ax = x[0], ay = y[0];
         for (int i = 0; i < n; ++i) {
             const int j = i + 1 == n ? 0 : i + 1;
-            const double rx = x[j] - x[i], ry = y[j] - y[i];
-            const double len2 = rx * rx + ry * ry;
+            const double bx = j == 0 ? x[0] : x[j], by = j == 0 ? y[0] : y[j];
+            const double rx = bx - ax, ry = by - ay;
+            const double len = std::sqrt(rx * rx + ry * ry);
             const double lmax = limit * d0[i];
-            if (!(len2 > lmax * lmax)) continue;
-            const double len = std::sqrt(len2);
-            const double s = 0.5 * (len - lmax) / len;  // each end moves half the excess
+            // Each end moves half the excess; s = 0 when the spring is within the limit.
+            const double s = std::max(0.0, 0.5 * (len - lmax) / len);
             const double cx = s * rx, cy = s * ry;
-            x[i] += cx;
-            y[i] += cy;
-            x[j] -= cx;
-            y[j] -= cy;
+            x[i] = ax + cx;
+            y[i] = ay + cy;
             vx[i] += cx * inv_dt;
             vy[i] += cy * inv_dt;
             vx[j] -= cx * inv_dt;
             vy[j] -= cy * inv_dt;
+            ax = bx - cx;
+            ay = by - cy;
         }
+        x[0] = ax;  // the last spring moved point 0 again
+        y[0] = ay;
     }
 }
 

@@ -23,10 +23,10 @@ Command add_generate_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--out", o->out, "Medium JSON to write (droptort.medium/1)")->required();
     cmd->add_option("--png", o->png, "Also draw the medium to this PNG");
     return [o, &global]() {
-        const MediumSpec spec = o->medium.resolve();
+        o->medium.resolve();  // flag errors before touching the file system
         prepare_output(o->out, "--out");
         if (!o->png.empty()) prepare_output(o->png, "--png");
-        const Medium m = generate_medium(spec);
+        const Medium m = o->medium.generate();
         PendingFile json_file(o->out);
         json_file.write(medium_to_json(m).dump(1) + "\n");
         std::unique_ptr<PendingFile> png;

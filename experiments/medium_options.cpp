@@ -19,6 +19,16 @@ void MediumFlags::add_to(CLI::App& cmd, bool generate) {
     cmd.add_option("--seed", spec.seed, "Random seed of the medium")->capture_default_str();
 }
 
+namespace {
+
+InputError as_flag(const InputError& e) {
+    std::string flag = "--" + e.field();
+    for (char& c : flag) c = c == '_' ? '-' : c;
+    return e.renamed(flag);
+}
+
+}  // namespace
+
 MediumSpec MediumFlags::resolve() const {
     MediumSpec s = spec;
     s.overlapping = !non_overlapping;
@@ -33,11 +43,18 @@ MediumSpec MediumFlags::resolve() const {
     try {
         s.validate();
     } catch (const InputError& e) {
-        std::string flag = "--" + e.field();
-        for (char& c : flag) c = c == '_' ? '-' : c;
-        throw e.renamed(flag);
+        throw as_flag(e);
     }
     return s;
+}
+
+Medium MediumFlags::generate() const {
+    const MediumSpec s = resolve();
+    try {
+        return generate_medium(s);
+    } catch (const InputError& e) {
+        throw as_flag(e);
+    }
 }
 
 }  // namespace droptort

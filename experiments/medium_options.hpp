@@ -16,6 +16,8 @@ struct MediumFlags {
     void add_to(CLI::App& cmd, bool porosity_help_required);
     // The spec the flags describe; throws InputError naming the flag on bad values.
     MediumSpec resolve() const;
+    // The generated medium; generator failures (unreachable porosity) name the flag too.
+    Medium generate() const;
 };
 
 }  // namespace droptort

@@ -39,7 +39,7 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
             m = medium_from_json(j, o->medium_file);
         } else {
             if (o->medium.porosity < 0.0) throw InputError("--medium", "give a medium file or --porosity P");
-            m = generate_medium(o->medium.resolve());
+            m = o->medium.generate();
         }
         SimParams p;
         if (!o->params_file.empty()) p = params_from_json(read_json_file(o->params_file, "--params"), p, o->params_file);
