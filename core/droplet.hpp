@@ -13,6 +13,8 @@ struct Droplet {
     std::vector<double> fx, fy;  // forces of the last evaluation
     std::vector<double> px, py;  // collision penalty forces, used by the next force evaluation
     std::vector<double> d0;      // rest length of spring i (point i to point i+1)
+    std::vector<double> half_lmax;  // (1 + max_stretch) d0 / 2: the constraint's precomputed limit
+    std::vector<double> lmax2;      // ((1 + max_stretch) d0)^2
     int n() const { return static_cast<int>(x.size()); }
 };
 
