@@ -7,3 +7,7 @@ target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:dr
 add_dependencies(droptort_tests droptort)
 include(GoogleTest)
 gtest_discover_tests(droptort_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(droptort_alloc_tests test_allocations.cpp)
+target_link_libraries(droptort_alloc_tests PRIVATE droptort_core GTest::gtest_main)
+gtest_discover_tests(droptort_alloc_tests DISCOVERY_TIMEOUT 60)

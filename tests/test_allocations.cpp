@@ -1,0 +1,51 @@
+// A simulation without recordings allocates nothing per step: the allocation count of a run
+// does not grow with its number of steps. Its own executable, because it replaces the
+// global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/simulation.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace droptort {
+namespace {
+
+long allocations_of(const Medium& m, const GrainGrid& grid, const SimParams& p, long& steps) {
+    const long before = g_allocations.load();
+    const DropletResult r = simulate_droplet(m, grid, p, 0.5);
+    steps = r.steps;
+    return g_allocations.load() - before;
+}
+
+TEST(Allocations, NonePerStep) {
+    // A droplet resting on a closed floor of grains: the stuck window sets the run length.
+    Medium m;
+    for (int i = 0; i < 20; ++i) m.grains.push_back({0.05 * i, 0.5, 0.04});
+    const GrainGrid grid = build_grain_grid(m);
+    SimParams short_run, long_run;
+    short_run.stuck_window = 0.05;
+    long_run.stuck_window = 0.5;
+    long short_steps = 0, long_steps = 0;
+    const long a = allocations_of(m, grid, short_run, short_steps);
+    const long b = allocations_of(m, grid, long_run, long_steps);
+    ASSERT_GT(long_steps, short_steps + 10000);
+    EXPECT_EQ(a, b) << short_steps << " steps vs " << long_steps << " steps";
+    EXPECT_GT(a, 0);  // the counter is live: the run's start-up allocates
+}
+
+}  // namespace
+}  // namespace droptort
