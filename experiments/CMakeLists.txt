@@ -1,5 +1,6 @@
 add_library(droptort_experiments STATIC
-  file_io.cpp generate_command.cpp medium_options.cpp render.cpp simulate_command.cpp version.cpp)
+  best_file.cpp file_io.cpp generate_command.cpp medium_options.cpp render.cpp
+  search_command.cpp search_config.cpp simulate_command.cpp version.cpp)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO)
 target_compile_definitions(droptort_experiments PRIVATE
   DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")

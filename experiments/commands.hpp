@@ -17,6 +17,8 @@ using Command = std::function<int()>;
 
 Command add_generate_command(CLI::App& app, const GlobalOptions& global);
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
+Command add_search_command(CLI::App& app, const GlobalOptions& global);
+Command add_optimizers_command(CLI::App& app, const GlobalOptions& global);
 
 std::string version_string();
 

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
     const std::vector<std::pair<std::string, Command>> commands = {
         {"generate", add_generate_command(app, global)},
         {"simulate", add_simulate_command(app, global)},
+        {"search", add_search_command(app, global)},
+        {"optimizers", add_optimizers_command(app, global)},
     };
     for (auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
         sub->fallthrough();  // global flags are accepted after the subcommand too

@@ -16,6 +16,8 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
     double y_lo = -0.12 * H, y_hi = start_y + 0.06 * H;
     for (const DropletResult& d : drops)
         for (const PathPoint& q : d.path) y_lo = std::min(y_lo, q.y - 0.05 * H);
+    for (const auto& path : opt.thin_paths)
+        for (const PathPoint& q : path) y_lo = std::min(y_lo, q.y - 0.05 * H);
     const double margin = 0.04 * W;
     const double s = opt.width_px / (W + 2 * margin);
     const int w_px = opt.width_px;
@@ -67,15 +69,10 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
     cairo_set_dash(cr, nullptr, 0, 0);
 
     auto wrap = [&](double x) { return m.domain.periodic_x ? x - W * std::floor(x / W) : x; };
-    const bool single = drops.size() == 1;
-    for (const DropletResult& d : drops) {
-        if (d.path.empty()) continue;
-        if (d.status == Status::exited) cairo_set_source_rgba(cr, 0.05, 0.25, 0.8, single ? 1.0 : 0.5);
-        else cairo_set_source_rgba(cr, 0.8, 0.2, 0.1, single ? 1.0 : 0.5);
-        cairo_set_line_width(cr, (single ? 2.0 : 1.0) * px);
-        double prev = wrap(d.path.front().x);
-        cairo_move_to(cr, prev, d.path.front().y);
-        for (const PathPoint& q : d.path) {
+    auto draw_path = [&](const std::vector<PathPoint>& path) {
+        double prev = wrap(path.front().x);
+        cairo_move_to(cr, prev, path.front().y);
+        for (const PathPoint& q : path) {
             const double x = wrap(q.x);
             if (std::abs(x - prev) > 0.5 * W) {  // crossed the periodic boundary: break the line
                 cairo_stroke(cr);
@@ -86,6 +83,20 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
             prev = x;
         }
         cairo_stroke(cr);
+    };
+    for (const auto& path : opt.thin_paths) {
+        if (path.empty()) continue;
+        cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
+        cairo_set_line_width(cr, 0.8 * px);
+        draw_path(path);
+    }
+    const bool single = drops.size() == 1;
+    for (const DropletResult& d : drops) {
+        if (d.path.empty()) continue;
+        if (d.status == Status::exited) cairo_set_source_rgba(cr, 0.05, 0.25, 0.8, single ? 1.0 : 0.5);
+        else cairo_set_source_rgba(cr, 0.8, 0.2, 0.1, single ? 1.0 : 0.5);
+        cairo_set_line_width(cr, (single ? 2.5 : 1.0) * px);
+        draw_path(d.path);
         if (!d.ring_x.empty()) {
             const double shift = wrap(d.path.back().x) - d.path.back().x;
             cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);

@@ -11,6 +11,8 @@ namespace droptort {
 struct RenderOptions {
     int width_px = 700;       // pixels across the domain width
     std::string title;        // drawn top left when not empty
+    // Drawn thin and grey under the droplets' paths (e.g. earlier accepted layouts' paths).
+    std::vector<std::vector<PathPoint>> thin_paths;
 };
 
 // Writes a PNG to 'path' (directly; callers wanting atomicity pass a temporary path).

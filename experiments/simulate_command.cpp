@@ -1,10 +1,13 @@
 // droptort simulate: one droplet through a medium from a file or a freshly generated one.
 #include <cstdio>
+#include <optional>
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
+#include "objectives/tortuosity_objective.hpp"
+#include "experiments/best_file.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/file_io.hpp"
 #include "experiments/medium_options.hpp"
@@ -19,6 +22,7 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
         MediumFlags medium;
         double x0 = NAN;
         bool record_path = false;
+        bool replay = false;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--medium", o->medium_file, "Medium JSON (droptort.medium/1 or droptort.best/1)");
@@ -28,20 +32,29 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--out", o->out, "Result JSON to write (droptort.result/1)");
     cmd->add_option("--png", o->png, "Draw grains, the droplet's path and its final ring to this PNG");
     cmd->add_flag("--path", o->record_path, "Include the centre-of-mass path in the result JSON");
+    cmd->add_flag("--replay", o->replay,
+                  "With a best.json: also simulate the search objective's stored starts and check its value");
     return [o, &global]() {
         // Everything is read and checked before anything is computed or written.
         Medium m;
+        SimParams p;
+        std::optional<BestFile> best;  // a search's best.json: its medium, params and objective
         if (!o->medium_file.empty()) {
             if (o->medium.porosity >= 0.0)
                 throw InputError("--medium", "give either --medium or --porosity, not both");
-            nlohmann::json j = read_json_file(o->medium_file, "--medium");
-            if (j.is_object() && j.contains("medium")) j = j["medium"];  // a best.json holds one
-            m = medium_from_json(j, o->medium_file);
+            const nlohmann::json j = read_json_file(o->medium_file, "--medium");
+            if (j.is_object() && j.value("schema", "") == kBestSchema) {
+                best = read_best_file(j, o->medium_file);
+                m = best->medium;
+                p = best->params;
+            } else {
+                m = medium_from_json(j, o->medium_file);
+            }
         } else {
             if (o->medium.porosity < 0.0) throw InputError("--medium", "give a medium file or --porosity P");
             m = o->medium.generate();
         }
-        SimParams p;
+        if (o->replay && !best) throw InputError("--replay", "needs --medium with a search's best.json");
         if (!o->params_file.empty()) p = params_from_json(read_json_file(o->params_file, "--params"), p, o->params_file);
         const double x0 = std::isnan(o->x0) ? 0.5 * m.domain.width : o->x0;
         if (!std::isfinite(x0) || x0 < 0.0 || x0 > m.domain.width)
@@ -74,6 +87,20 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
         }
         if (json_file) json_file->commit();
         if (png) png->commit();
+        if (o->replay) {
+            // The objective rebuilt from the stored settings (offsets included) must give the
+            // stored value bit for bit.
+            const TortuosityObjective obj(m, p, best->objective, 0);
+            const Evaluation e = obj.evaluate(layout_of(m));
+            const bool same = e.value == best->value;
+            std::printf("replay of the %s objective's %zu starts: value %.17g, stored %.17g: %s\n",
+                        best->objective.kind.c_str(), obj.start_xs().size(), e.value, best->value,
+                        same ? "identical" : "DIFFERENT");
+            if (!same) return 1;
+        }
+        if (best && !global.quiet && x0 == 0.5 * m.domain.width)
+            std::printf("stored tortuosity %.17g, replayed %.17g: %s\n", best->tortuosity, r.tortuosity,
+                        best->tortuosity == r.tortuosity ? "identical" : "DIFFERENT");
         if (!global.quiet) {
             std::printf("%s: T = %.6f, path %.6f, %ld steps (%.4f time units), %zu grains touched, porosity %.4f",
                         to_string(r.status), r.tortuosity, r.path_length, r.steps, r.sim_time,

@@ -1,4 +1,5 @@
-# What a search maximizes (DESIGN §4). The Objective interface and the single / robust
-# tortuosity objectives come with the search-layer issue; until then this is the core's view.
-add_library(droptort_objectives INTERFACE)
-target_link_libraries(droptort_objectives INTERFACE droptort_core)
+# What a search maximizes (DESIGN §4): the Objective interface, the single / robust droplet
+# tortuosity objectives and the held-out robustness report.
+add_library(droptort_objectives STATIC
+  robustness.cpp search_space.cpp subspace_objective.cpp tortuosity_objective.cpp)
+target_link_libraries(droptort_objectives PUBLIC droptort_core)

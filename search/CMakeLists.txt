@@ -1,3 +1,6 @@
-# Pluggable optimizers and the shared evaluator (DESIGN §4); filled by the search-layer issue.
-add_library(droptort_search INTERFACE)
-target_link_libraries(droptort_search INTERFACE droptort_objectives)
+# Pluggable optimizers and the one evaluator they share (DESIGN §4).
+# Debian ships the C++ build of NLopt (libnlopt_cxx, target NLopt::nlopt_cxx) beside the C one.
+find_package(NLopt CONFIG REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+add_library(droptort_search STATIC
+  eval_record.cpp evaluator.cpp local_search.cpp nlopt_optimizer.cpp random_search.cpp registry.cpp)
+target_link_libraries(droptort_search PUBLIC droptort_objectives PRIVATE NLopt::nlopt_cxx)

@@ -1,0 +1,29 @@
+#include "experiments/best_file.hpp"
+
+#include "core/input_error.hpp"
+#include "core/json_io.hpp"
+#include "experiments/search_config.hpp"
+
+namespace droptort {
+
+BestFile read_best_file(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_object() || j.value("schema", "") != kBestSchema)
+        throw InputError(where, std::string("is not a ") + kBestSchema + " document");
+    BestFile b;
+    try {
+    b.medium = medium_from_json(j.at("medium"), where + ".medium");
+    if (j.contains("params")) b.params = params_from_json(j["params"], SimParams{}, where + ".params");
+    nlohmann::json cfg = {{"objective", j.at("objective").at("settings")}};
+    cfg["objective"].erase("free_grains");
+    b.objective = search_config_from_json(cfg, where).objective;
+    if (!j.at("value").is_number() || !j.at("tortuosity").is_number())
+        throw InputError(where, "value and tortuosity must be numbers");
+    b.value = j["value"].get<double>();
+    b.tortuosity = j["tortuosity"].get<double>();
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(where, std::string("incomplete best file: ") + e.what());
+    }
+    return b;
+}
+
+}  // namespace droptort

@@ -1,0 +1,142 @@
+#include "experiments/search_config.hpp"
+
+#include "core/input_error.hpp"
+#include "core/json_io.hpp"
+#include "core/json_object.hpp"
+#include "core/media_generators.hpp"
+#include "experiments/file_io.hpp"
+
+namespace droptort {
+
+namespace {
+
+ObjectiveSettings objective_from_json(const nlohmann::json& j, const std::string& path) {
+    JsonObject o(j, path);
+    ObjectiveSettings s;
+    o.get("kind", s.kind);
+    o.get("starts", s.starts);
+    o.get("jitter", s.jitter);
+    if (const nlohmann::json* u = o.raw("offsets")) {
+        if (!u->is_array()) throw InputError(o.path_of("offsets"), "must be an array of numbers");
+        for (std::size_t i = 0; i < u->size(); ++i)
+            s.offsets.push_back(json_double((*u)[i], o.path_of("offsets") + "[" + std::to_string(i) + "]"));
+    }
+    o.get("stuck_value", s.stuck_value);
+    o.get("max_stuck_fraction", s.max_stuck_fraction);
+    o.get("porosity_tolerance", s.porosity_tolerance);
+    o.get("infeasible", s.infeasible);
+    o.get("penalty", s.penalty);
+    double ignored;
+    o.get("start_porosity", ignored);  // written by best.json for information; recomputed
+    o.finish();
+    try {
+        s.validate();
+    } catch (const InputError& e) {
+        throw e.renamed(o.path_of(e.field().c_str()));
+    }
+    return s;
+}
+
+nlohmann::json objective_to_json(const ObjectiveSettings& s) {
+    nlohmann::json j = {{"kind", s.kind},
+                        {"starts", s.starts},
+                        {"jitter", s.jitter},
+                        {"stuck_value", s.stuck_value},
+                        {"max_stuck_fraction", s.max_stuck_fraction},
+                        {"porosity_tolerance", s.porosity_tolerance},
+                        {"infeasible", s.infeasible},
+                        {"penalty", s.penalty}};
+    if (!s.offsets.empty()) j["offsets"] = s.offsets;
+    return j;
+}
+
+}  // namespace
+
+SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where) {
+    JsonObject o(j, where);
+    SearchConfig c;
+    std::string schema;
+    if (o.get("schema", schema) && schema != kSearchSchema)
+        throw InputError(o.path_of("schema"), std::string("must be \"") + kSearchSchema + "\" (got \"" + schema + "\")");
+    if (const nlohmann::json* m = o.raw("medium")) {
+        if (!m->is_null() && !m->is_string() && !m->is_object())
+            throw InputError(o.path_of("medium"), "must be a file name or a droptort.medium/1 object");
+        c.medium = *m;
+    }
+    if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
+    if (const nlohmann::json* ob = o.raw("objective")) c.objective = objective_from_json(*ob, o.path_of("objective"));
+    o.get("optimizer", c.optimizer);
+    if (const nlohmann::json* s = o.raw("optimizer_settings")) {
+        if (!s->is_object()) throw InputError(o.path_of("optimizer_settings"), "must be an object");
+        c.optimizer_settings = *s;
+    }
+    if (const nlohmann::json* b = o.raw("budget")) {
+        JsonObject bo(*b, o.path_of("budget"));
+        bo.get("evaluations", c.evaluations);
+        bo.get("seconds", c.seconds);
+        double t;
+        if (bo.get("target", t)) c.target = t;
+        bo.finish();
+        if (c.evaluations < 1 || c.evaluations > 1000000000L)
+            throw InputError(bo.path_of("evaluations"), "must be an integer in [1, 1000000000]");
+        if (!(c.seconds >= 0.0 && c.seconds <= 1e7)) throw InputError(bo.path_of("seconds"), "must be in [0, 1e7]");
+    }
+    if (const nlohmann::json* r = o.raw("restrict")) {
+        JsonObject ro(*r, o.path_of("restrict"));
+        ro.get("distance", c.restrict_distance);
+        ro.finish();
+        if (!(c.restrict_distance >= 0.0 && c.restrict_distance <= 10.0))
+            throw InputError(ro.path_of("distance"), "must be in [0, 10] (0: every grain moves)");
+    }
+    if (const nlohmann::json* r = o.raw("robustness")) {
+        JsonObject ro(*r, o.path_of("robustness"));
+        ro.get("starts", c.robustness.starts);
+        if (const nlohmann::json* e = ro.raw("epsilons")) {
+            if (!e->is_array() || e->empty()) throw InputError(ro.path_of("epsilons"), "must be a non-empty array of numbers");
+            c.robustness.epsilons.clear();
+            for (std::size_t i = 0; i < e->size(); ++i)
+                c.robustness.epsilons.push_back(json_double((*e)[i], ro.path_of("epsilons") + "[" + std::to_string(i) + "]"));
+        }
+        ro.finish();
+        c.robustness.validate();
+    }
+    o.get("seed", c.seed);
+    o.finish();
+    return c;
+}
+
+nlohmann::json search_config_to_json(const SearchConfig& c) {
+    nlohmann::json j = {{"schema", kSearchSchema},
+                        {"medium", c.medium},
+                        {"params", params_to_json(c.params)},
+                        {"objective", objective_to_json(c.objective)},
+                        {"optimizer", c.optimizer},
+                        {"optimizer_settings", c.optimizer_settings},
+                        {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
+                        {"restrict", {{"distance", c.restrict_distance}}},
+                        {"robustness", {{"starts", c.robustness.starts}, {"epsilons", c.robustness.epsilons}}},
+                        {"seed", c.seed}};
+    if (c.target) j["budget"]["target"] = *c.target;
+    return j;
+}
+
+Medium default_medium() {
+    MediumSpec s;
+    s.porosity = 0.7;
+    s.radius = 0.05;
+    s.seed = 1;
+    return generate_medium(s);
+}
+
+Medium resolve_medium(const SearchConfig& c) {
+    if (c.medium.is_null()) return default_medium();
+    if (c.medium.is_string()) {
+        const std::string file = c.medium.get<std::string>();
+        nlohmann::json j = read_json_file(file, "medium");
+        if (j.is_object() && j.contains("medium")) j = j["medium"];  // continue from a best.json
+        return medium_from_json(j, file);
+    }
+    return medium_from_json(c.medium, "medium");
+}
+
+}  // namespace droptort

@@ -1,0 +1,43 @@
+#pragma once
+// Everything a `droptort search` run is: one JSON document (droptort.search/1), every field
+// optional with a default, flags overriding it. The resolved config is saved beside the
+// results so that --resume continues exactly the same search.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/medium.hpp"
+#include "core/sim_params.hpp"
+#include "objectives/robustness.hpp"
+#include "objectives/tortuosity_objective.hpp"
+#include "search/budget.hpp"
+
+namespace droptort {
+
+inline constexpr const char* kSearchSchema = "droptort.search/1";
+
+struct SearchConfig {
+    nlohmann::json medium;        // null: the embedded default medium; a string: a file; an object: inline
+    SimParams params;
+    ObjectiveSettings objective;
+    std::string optimizer = "local-search";
+    nlohmann::json optimizer_settings = nlohmann::json::object();
+    long evaluations = 2000;
+    double seconds = 0.0;         // 0: no time limit
+    std::optional<double> target;
+    double restrict_distance = 0.0;  // > 0: only grains within this distance of the start's paths move
+    RobustnessSettings robustness;
+    std::uint64_t seed = 1;
+};
+
+// Parses a config document strictly (unknown keys and wrong types name their path).
+SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where);
+nlohmann::json search_config_to_json(const SearchConfig& c);
+// The embedded default medium: overlapping discs, r = 0.05, target porosity 0.7, seed 1.
+Medium default_medium();
+// The config's medium (file paths relative to the working directory).
+Medium resolve_medium(const SearchConfig& c);
+
+}  // namespace droptort

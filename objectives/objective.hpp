@@ -1,0 +1,27 @@
+#pragma once
+// What a search maximises. Pluggable: an objective evaluates a layout (thread-safe, const)
+// and describes its search space; everything else about a search lives in search/.
+#include <nlohmann/json.hpp>
+
+#include <span>
+#include <string>
+
+#include "objectives/evaluation.hpp"
+#include "objectives/search_space.hpp"
+
+namespace droptort {
+
+class Objective {
+public:
+    virtual ~Objective() = default;
+    // Must be safe to call from several threads at once and depend only on 'layout'.
+    virtual Evaluation evaluate(std::span<const double> layout) const = 0;
+    virtual const SearchSpace& space() const = 0;
+    virtual std::string name() const = 0;
+    virtual nlohmann::json settings() const = 0;
+    // The porosity constraint alone, cheap (no simulation): |phi - phi0| - tol, <= 0 is feasible.
+    // Optimizers with native constraints (COBYLA, ISRES, AUGLAG) call it.
+    virtual double constraint(std::span<const double> layout) const = 0;
+};
+
+}  // namespace droptort

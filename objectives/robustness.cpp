@@ -1,0 +1,81 @@
+#include "objectives/robustness.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "core/random_stream.hpp"
+#include "core/simulation.hpp"
+
+namespace droptort {
+
+namespace {
+constexpr std::uint64_t kHeldOutStream = 0x4e1d0u;
+}
+
+void RobustnessSettings::validate() const {
+    if (starts < 1 || starts > 100000) throw InputError("robustness.starts", "must be an integer in [1, 100000]");
+    for (double e : epsilons)
+        if (!(std::isfinite(e) && e >= 0.0 && e <= 0.5)) throw InputError("robustness.epsilons", "values must be in [0, 0.5]");
+}
+
+std::vector<RobustnessLevel> held_out_robustness(const Medium& m, const SimParams& p,
+                                                 const RobustnessSettings& s, std::uint64_t seed) {
+    s.validate();
+    RandomStream rng(seed, kHeldOutStream);
+    std::vector<double> u(static_cast<std::size_t>(s.starts));
+    for (double& x : u) x = rng.uniform(-1.0, 1.0);
+    // All levels in one batch: the many-droplets entry point keeps every core busy.
+    std::vector<double> xs;
+    const double x0 = 0.5 * m.domain.width;
+    for (double eps : s.epsilons)
+        for (double uk : u) xs.push_back(x0 + eps * uk);
+    const auto drops = simulate_droplets(m, p, xs);
+    std::vector<RobustnessLevel> out;
+    for (std::size_t l = 0; l < s.epsilons.size(); ++l) {
+        RobustnessLevel r;
+        r.epsilon = s.epsilons[l];
+        r.starts = s.starts;
+        std::vector<double> t;
+        int stuck = 0;
+        double sum = 0.0;
+        for (int k = 0; k < s.starts; ++k) {
+            const DropletResult& d = drops[l * u.size() + static_cast<std::size_t>(k)];
+            if (d.status == Status::exited) {
+                t.push_back(d.tortuosity);
+                sum += d.tortuosity;
+            } else if (d.status == Status::stuck) {
+                ++stuck;
+            } else {
+                ++r.failed;
+            }
+        }
+        r.mean = sum / s.starts;
+        r.stuck_fraction = static_cast<double>(stuck) / s.starts;
+        if (!t.empty()) {
+            r.mean_exited = sum / static_cast<double>(t.size());
+            std::sort(t.begin(), t.end());
+            const std::size_t n = t.size();
+            r.median = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+            r.min = t.front();
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+nlohmann::json robustness_to_json(const std::vector<RobustnessLevel>& levels) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const RobustnessLevel& r : levels)
+        a.push_back({{"epsilon", r.epsilon},
+                     {"starts", r.starts},
+                     {"mean", r.mean},
+                     {"mean_exited", r.mean_exited},
+                     {"median", r.median},
+                     {"min", r.min},
+                     {"stuck_fraction", r.stuck_fraction},
+                     {"failed", r.failed}});
+    return a;
+}
+
+}  // namespace droptort

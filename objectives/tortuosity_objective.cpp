@@ -1,0 +1,125 @@
+#include "objectives/tortuosity_objective.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/droplet_result.hpp"
+#include "core/input_error.hpp"
+#include "core/random_stream.hpp"
+#include "core/simulation.hpp"
+#include "core/union_area.hpp"
+
+namespace droptort {
+
+namespace {
+// Random stream of a seed reserved for the objective's start offsets (stream 0 draws media).
+constexpr std::uint64_t kOffsetStream = 0x0ff5e7;
+}  // namespace
+
+void ObjectiveSettings::validate() const {
+    auto bad = [](const char* f, const std::string& why) { throw InputError(f, why); };
+    if (kind != "single" && kind != "robust") bad("kind", "must be \"single\" or \"robust\" (got \"" + kind + "\")");
+    if (starts < 1 || starts > 4096) bad("starts", "must be an integer in [1, 4096]");
+    if (!(std::isfinite(jitter) && jitter >= 0.0 && jitter <= 0.5)) bad("jitter", "must be in [0, 0.5]");
+    if (!offsets.empty() && static_cast<int>(offsets.size()) != starts)
+        bad("offsets", "must hold exactly 'starts' values");
+    for (double u : offsets)
+        if (!(std::isfinite(u) && u >= -1.0 && u <= 1.0)) bad("offsets", "values must be in [-1, 1]");
+    if (!std::isfinite(stuck_value)) bad("stuck_value", "must be finite");
+    if (!(max_stuck_fraction >= 0.0 && max_stuck_fraction <= 1.0)) bad("max_stuck_fraction", "must be in [0, 1]");
+    if (!(porosity_tolerance > 0.0 && porosity_tolerance <= 1.0)) bad("porosity_tolerance", "must be in (0, 1]");
+    if (infeasible != "reject" && infeasible != "penalty")
+        bad("infeasible", "must be \"reject\" or \"penalty\" (got \"" + infeasible + "\")");
+    if (!(std::isfinite(penalty) && penalty >= 0.0)) bad("penalty", "must be >= 0");
+}
+
+TortuosityObjective::TortuosityObjective(Medium start, SimParams params, ObjectiveSettings settings,
+                                         std::uint64_t seed)
+    : base_(std::move(start)), params_(params), settings_(std::move(settings)) {
+    settings_.validate();
+    params_.validate();
+    space_ = search_space_of(base_);
+    phi0_ = measured_porosity(base_);
+    const double x0 = 0.5 * base_.domain.width;
+    if (settings_.kind == "single") {
+        settings_.starts = 1;
+        settings_.jitter = 0.0;
+        settings_.offsets = {0.0};
+    } else if (settings_.offsets.empty()) {
+        RandomStream rng(seed, kOffsetStream);
+        for (int k = 0; k < settings_.starts; ++k) settings_.offsets.push_back(rng.uniform(-1.0, 1.0));
+    }
+    for (double u : settings_.offsets) starts_.push_back(x0 + settings_.jitter * u);
+}
+
+nlohmann::json TortuosityObjective::settings() const {
+    return {{"kind", settings_.kind},
+            {"starts", settings_.starts},
+            {"jitter", settings_.jitter},
+            {"offsets", settings_.offsets},
+            {"stuck_value", settings_.stuck_value},
+            {"max_stuck_fraction", settings_.max_stuck_fraction},
+            {"porosity_tolerance", settings_.porosity_tolerance},
+            {"infeasible", settings_.infeasible},
+            {"penalty", settings_.penalty},
+            {"start_porosity", phi0_}};
+}
+
+double TortuosityObjective::constraint(std::span<const double> layout) const {
+    return std::abs(measured_porosity(with_layout(base_, layout)) - phi0_) - settings_.porosity_tolerance;
+}
+
+Evaluation TortuosityObjective::score(const Medium& m, const std::vector<DropletResult>& drops) const {
+    Evaluation e;
+    e.porosity = m.porosity;
+    e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
+    int stuck = 0, exited = 0;
+    double sum_exited = 0.0;
+    std::vector<int> touched;
+    for (const DropletResult& d : drops) {
+        e.steps += d.steps;
+        touched.insert(touched.end(), d.touched_grains.begin(), d.touched_grains.end());
+        if (d.status == Status::failed) ++e.failed;
+        else if (d.status == Status::stuck) ++stuck;
+        else {
+            ++exited;
+            sum_exited += d.tortuosity;
+        }
+    }
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    e.touched_grains = std::move(touched);
+    const double n = static_cast<double>(drops.size());
+    e.stuck_fraction = stuck / n;
+    e.tortuosity = exited > 0 ? sum_exited / exited : 0.0;
+    // Stuck starts count as stuck_value in the mean (summed in start order: same bits on replay).
+    double sum = 0.0;
+    for (const DropletResult& d : drops)
+        sum += d.status == Status::exited ? d.tortuosity : (d.status == Status::stuck ? settings_.stuck_value : 0.0);
+    e.value = sum / n;
+    if (e.failed > 0) e.status = "failed";
+    else if (settings_.kind == "single" ? stuck > 0 : e.stuck_fraction > settings_.max_stuck_fraction) e.status = "stuck";
+    else if (e.violation > 0.0) e.status = "porosity";
+    else e.status = "ok";
+    e.feasible = e.status == "ok";
+    if (e.feasible) e.fitness = e.value;
+    else if (settings_.infeasible == "reject" || e.failed > 0) e.fitness = 0.0;
+    else e.fitness = e.value - settings_.penalty * (1.0 + e.violation / settings_.porosity_tolerance);
+    return e;
+}
+
+Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
+    Medium m = with_layout(base_, layout);
+    for (const Grain& g : m.grains) {
+        if (!std::isfinite(g.x) || !std::isfinite(g.y)) {
+            Evaluation e;
+            e.status = "failed";
+            e.failed = 1;
+            return e;
+        }
+    }
+    m.porosity = measured_porosity(m);
+    return score(m, simulate_droplets(m, params_, starts_));
+}
+
+}  // namespace droptort

@@ -1,0 +1,59 @@
+#pragma once
+// Droplet tortuosity of a grain layout (DESIGN §4): the paper's `single` objective (T of one
+// droplet started at the middle top) and the default `robust` one (mean T over K starts
+// x0 + ε u_k, offsets u_k drawn once per search: common random numbers).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/droplet_result.hpp"
+#include "core/medium.hpp"
+#include "core/sim_params.hpp"
+#include "objectives/objective.hpp"
+
+namespace droptort {
+
+struct ObjectiveSettings {
+    std::string kind = "robust";    // "single" | "robust"
+    int starts = 8;                 // K, robust only
+    double jitter = 1e-3;           // ε, robust only
+    std::vector<double> offsets;    // u_k in [-1, 1]; empty: drawn from the seed
+    double stuck_value = 0.0;       // T a stuck start contributes to the robust mean
+    double max_stuck_fraction = 0.25;  // robust: more stuck starts than this is infeasible
+    double porosity_tolerance = 0.02;  // |phi - phi0| <= tol
+    std::string infeasible = "reject";  // "reject": fitness 0 | "penalty": value - penalty (1 + violation / tol)
+    double penalty = 1.0;
+
+    void validate() const;  // throws InputError naming the field
+};
+
+class TortuosityObjective final : public Objective {
+public:
+    // 'start' is the starting layout (its porosity is phi0); offsets are drawn from 'seed'
+    // unless given in the settings.
+    TortuosityObjective(Medium start, SimParams params, ObjectiveSettings settings, std::uint64_t seed);
+
+    Evaluation evaluate(std::span<const double> layout) const override;
+    const SearchSpace& space() const override { return space_; }
+    std::string name() const override { return settings_.kind; }
+    nlohmann::json settings() const override;
+    double constraint(std::span<const double> layout) const override;
+
+    // The droplet starts, in order: x0 + ε u_k (single: the middle).
+    const std::vector<double>& start_xs() const { return starts_; }
+    double start_porosity() const { return phi0_; }
+    const Medium& base() const { return base_; }
+    const SimParams& params() const { return params_; }
+    // The value and the rest from already simulated droplets (used by evaluate and replays).
+    Evaluation score(const Medium& layout_medium, const std::vector<DropletResult>& drops) const;
+
+private:
+    Medium base_;
+    SimParams params_;
+    ObjectiveSettings settings_;
+    SearchSpace space_;
+    std::vector<double> starts_;
+    double phi0_;
+};
+
+}  // namespace droptort

@@ -1,0 +1,23 @@
+#pragma once
+// The one budget every optimizer runs under (the NLopt lesson: uniform stopping rules).
+#include <atomic>
+
+namespace droptort {
+
+// Live counters for a progress display, shared by an evaluator and its multi-start children
+// (records of children reach the trace only when a run ends; these move at once).
+struct Progress {
+    std::atomic<long> evaluations{0};
+    std::atomic<double> best{-1e300};
+};
+
+struct Budget {
+    long max_evaluations = 1000;
+    double max_seconds = 0.0;           // 0: no time limit
+    bool has_target = false;            // stop once the best feasible value reaches target
+    double target = 0.0;
+    const std::atomic<bool>* cancel = nullptr;  // set by Ctrl-C: stop after the batch in flight
+    Progress* progress = nullptr;
+};
+
+}  // namespace droptort

@@ -1,0 +1,144 @@
+#include "search/evaluator.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace droptort {
+
+Evaluator::Evaluator(const Objective& objective, Budget budget, double wall_offset)
+    : objective_(objective), budget_(budget), t0_(std::chrono::steady_clock::now()), wall_offset_(wall_offset) {}
+
+double Evaluator::elapsed() const {
+    return wall_offset_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+bool Evaluator::over_time() const { return budget_.max_seconds > 0.0 && elapsed() >= budget_.max_seconds; }
+
+bool Evaluator::stopped() const { return !stop_reason().empty(); }
+
+std::string Evaluator::stop_reason() const {
+    if (count_ >= budget_.max_evaluations) return "evaluations";
+    if (budget_.cancel && budget_.cancel->load()) return "interrupted";
+    if (budget_.has_target && best_ && best_->e.value >= budget_.target) return "target";
+    // A replay re-serves what an earlier run did within its time, so time is not checked
+    // while records remain.
+    if (replay_pos_ >= replay_.size() && over_time()) return "time";
+    return "";
+}
+
+void Evaluator::set_replay(std::vector<EvalRecord> records) {
+    replay_.clear();
+    child_replay_.clear();
+    for (EvalRecord& r : records) (r.stream == stream_ ? replay_ : child_replay_).push_back(std::move(r));
+    std::stable_sort(replay_.begin(), replay_.end(),
+                     [](const EvalRecord& a, const EvalRecord& b) { return a.local < b.local; });
+    replay_pos_ = 0;
+}
+
+Evaluator Evaluator::child(int stream, long max_evaluations) const {
+    Budget b = budget_;
+    b.max_evaluations = max_evaluations;
+    Evaluator c(objective_, b, 0.0);
+    c.t0_ = t0_;
+    c.wall_offset_ = wall_offset_;
+    c.stream_ = stream;
+    std::vector<EvalRecord> mine;
+    for (const EvalRecord& r : child_replay_)
+        if (r.stream == stream) mine.push_back(r);
+    c.set_replay(std::move(mine));
+    return c;
+}
+
+void Evaluator::absorb(Evaluator& c) {
+    std::size_t imp = 0;
+    for (const EvalRecord& r : c.buffered_) {
+        ++count_;
+        EvalRecord out = r;
+        out.index = count_;
+        while (imp < c.improvements_.size() && c.improvements_[imp].index < r.local) ++imp;
+        const bool better = r.e.feasible && (!best_ || r.e.value > best_->e.value);
+        if (better) {
+            // A record that beats the search's best also beat its own run's earlier ones.
+            Improvement i = c.improvements_.at(imp);
+            i.index = count_;
+            best_ = i;
+            improvements_.push_back(std::move(i));
+        }
+        out.best = best_ ? best_->e.value : NAN;
+        if (sink_) sink_(out);
+    }
+    c.buffered_.clear();
+}
+
+void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
+                        bool replayed) {
+    ++count_;
+    if (Progress* p = budget_.progress) {
+        p->evaluations.fetch_add(1);
+        double b = p->best.load();
+        while (e.feasible && e.value > b && !p->best.compare_exchange_weak(b, e.value)) {
+        }
+    }
+    if (e.feasible && (!best_ || e.value > best_->e.value)) {
+        best_ = Improvement{count_, x, e};
+        improvements_.push_back(*best_);
+    }
+    EvalRecord r;
+    r.index = count_;
+    r.stream = stream_;
+    r.local = count_;
+    r.wall = wall;
+    r.hash = hash;
+    r.best = best_ ? best_->e.value : NAN;
+    r.replayed = replayed;
+    r.e = e;
+    if (stream_ > 0) buffered_.push_back(std::move(r));  // a child reports through absorb()
+    else if (sink_) sink_(r);
+}
+
+std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std::vector<double>>& batch) {
+    std::vector<std::optional<Evaluation>> out(batch.size());
+    if (stopped()) return out;
+    const std::size_t n = std::min<std::size_t>(batch.size(), static_cast<std::size_t>(remaining()));
+    // Candidates the checkpoint already holds are served from it, in order.
+    std::vector<std::uint64_t> hashes(n);
+    std::vector<const EvalRecord*> served(n, nullptr);
+    for (std::size_t i = 0; i < n; ++i) {
+        hashes[i] = hash_candidate(batch[i]);
+        if (replay_pos_ + i < replay_.size()) {
+            const EvalRecord& r = replay_[replay_pos_ + i];
+            if (r.hash != hashes[i])
+                throw std::runtime_error("resume: evaluation " + std::to_string(count_ + 1 + static_cast<long>(i)) +
+                                         " differs from the checkpoint (not the same search or build)");
+            served[i] = &r;
+        }
+    }
+    std::vector<Evaluation> fresh(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+            if (!served[i]) fresh[i] = objective_.evaluate(batch[i]);
+    });
+    const double wall = elapsed();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Evaluation& e = served[i] ? served[i]->e : fresh[i];
+        account(batch[i], e, hashes[i], served[i] ? served[i]->wall : wall, served[i] != nullptr);
+        out[i] = e;
+    }
+    replay_pos_ = std::min(replay_.size(), replay_pos_ + n);
+    return out;
+}
+
+std::optional<Evaluation> Evaluator::evaluate_start() {
+    if (!start_) start_ = evaluate(space().start);
+    return start_;
+}
+
+std::optional<Evaluation> Evaluator::evaluate(const std::vector<double>& x) {
+    return evaluate(std::vector<std::vector<double>>{x}).front();
+}
+
+}  // namespace droptort

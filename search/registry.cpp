@@ -1,0 +1,68 @@
+// The optimizer registry: every name droptort accepts, with its settings parsed strictly.
+#include "core/input_error.hpp"
+#include "core/json_object.hpp"
+#include "search/local_search.hpp"
+#include "search/nlopt_optimizer.hpp"
+#include "search/optimizer.hpp"
+#include "search/random_search.hpp"
+
+namespace droptort {
+
+std::vector<OptimizerInfo> optimizer_list() {
+    std::vector<OptimizerInfo> v = {
+        {"local-search", "the paper's local search: perturb all grains, every 10th step one touched grain; accept increases (batch K in parallel)"},
+        {"random-search", "baseline: random layouts of the same grains"},
+    };
+    for (const NloptAlgorithmInfo& a : nlopt_algorithms()) v.push_back({"nlopt:" + a.name, "NLopt " + a.description});
+    return v;
+}
+
+namespace {
+
+void check_range(bool ok, const std::string& field, const std::string& range) {
+    if (!ok) throw InputError(field, "must be " + range);
+}
+
+}  // namespace
+
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohmann::json& settings) {
+    JsonObject o(settings, "optimizer_settings");
+    std::unique_ptr<Optimizer> opt;
+    if (name == "local-search") {
+        LocalSearchSettings s;
+        o.get("step", s.step);
+        o.get("touched_step", s.touched_step);
+        o.get("period", s.period);
+        o.get("batch", s.batch);
+        check_range(s.step > 0.0 && s.step <= 1.0, o.path_of("step"), "in (0, 1]");
+        check_range(s.touched_step > 0.0 && s.touched_step <= 1.0, o.path_of("touched_step"), "in (0, 1]");
+        check_range(s.period >= 1 && s.period <= 1000000, o.path_of("period"), "an integer in [1, 1000000]");
+        check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        opt = std::make_unique<LocalSearch>(s);
+    } else if (name == "random-search") {
+        RandomSearchSettings s;
+        o.get("batch", s.batch);
+        check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        opt = std::make_unique<RandomSearch>(s);
+    } else if (name.rfind("nlopt:", 0) == 0) {
+        NloptSettings s;
+        s.algorithm = name.substr(6);
+        o.get("starts", s.starts);
+        o.get("initial_step", s.initial_step);
+        o.get("start_spread", s.start_spread);
+        o.get("local_algorithm", s.local_algorithm);
+        o.get("local_evaluations", s.local_evaluations);
+        o.get("population", s.population);
+        try {
+            opt = std::make_unique<NloptOptimizer>(s);
+        } catch (const InputError& e) {
+            throw e.field() == "optimizer" ? e : e.renamed(o.path_of(e.field().c_str()));
+        }
+    } else {
+        throw InputError("optimizer", "unknown optimizer \"" + name + "\" (droptort optimizers lists them)");
+    }
+    o.finish();
+    return opt;
+}
+
+}  // namespace droptort
