@@ -148,41 +148,49 @@ void NloptOptimizer::run(Evaluator& ev, std::uint64_t seed) {
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(s_.starts));
     tbb::parallel_for(0, s_.starts, [&](int k) {
         Evaluator& child = children[static_cast<std::size_t>(k)];
-        std::vector<double> x = space.start;
-        if (k > 0) {
-            RandomStream rng(seed, 0x6e6c6f7074ull + static_cast<std::uint64_t>(k));
+        RandomStream rng(seed, 0x6e6c6f7074ull + static_cast<std::uint64_t>(k));
+        auto perturbed = [&](std::vector<double> x) {
             for (std::size_t c = 0; c < n; ++c)
                 x[c] = std::clamp(x[c] + rng.uniform(-s_.start_spread, s_.start_spread), space.lower[c], space.upper[c]);
-        }
+            return x;
+        };
         // NLopt's generator is per thread: seed it here, in the thread that runs this start.
         nlopt::srand(static_cast<unsigned long>(seed * 1000003ull + static_cast<std::uint64_t>(k)));
-        nlopt::opt opt(algorithm_of(s_.algorithm), n);
-        opt.set_lower_bounds(space.lower);
-        opt.set_upper_bounds(space.upper);
-        Run run{child, nullptr, false};
-        opt.set_max_objective(objective_cb, &run);
-        if (info_->native_constraint) opt.add_inequality_constraint(constraint_cb, &run, 0.0);
-        opt.set_maxeval(static_cast<int>(std::min<long>(share, 2000000000L)));
-        opt.set_initial_step(s_.initial_step);
-        if (s_.population > 0) opt.set_population(static_cast<unsigned>(s_.population));
-        if (info_->needs_local) {
-            nlopt::opt local(algorithm_of(s_.local_algorithm), n);
-            local.set_initial_step(s_.initial_step);
-            local.set_maxeval(static_cast<int>(s_.local_evaluations > 0 ? s_.local_evaluations : 10L * n));
-            local.set_xtol_rel(1e-6);
-            opt.set_local_optimizer(local);
+        std::vector<double> x = k == 0 ? space.start : perturbed(space.start);
+        // An algorithm that stops on its own before the budget is restarted from its best
+        // layout, perturbed, so every optimizer spends the same budget.
+        for (int attempt = 0; !child.stopped(); ++attempt) {
+            const long before = child.count();
+            nlopt::opt opt(algorithm_of(s_.algorithm), n);
+            opt.set_lower_bounds(space.lower);
+            opt.set_upper_bounds(space.upper);
+            Run run{child, nullptr, false};
+            opt.set_max_objective(objective_cb, &run);
+            if (info_->native_constraint) opt.add_inequality_constraint(constraint_cb, &run, 0.0);
+            opt.set_maxeval(static_cast<int>(std::min<long>(child.remaining(), 2000000000L)));
+            opt.set_initial_step(s_.initial_step);
+            if (s_.population > 0) opt.set_population(static_cast<unsigned>(s_.population));
+            if (info_->needs_local) {
+                nlopt::opt local(algorithm_of(s_.local_algorithm), n);
+                local.set_initial_step(s_.initial_step);
+                local.set_maxeval(static_cast<int>(s_.local_evaluations > 0 ? s_.local_evaluations : 10L * n));
+                local.set_xtol_rel(1e-6);
+                opt.set_local_optimizer(local);
+            }
+            double f = 0.0;
+            try {
+                opt.optimize(x, f);
+            } catch (const nlopt::forced_stop&) {
+            } catch (const nlopt::roundoff_limited&) {
+            } catch (const std::exception&) {
+                // Invalid arguments or a failure that was not ours: report it unless the run
+                // had simply reached its budget.
+                if (!run.budget_stop && !run.error) errors[static_cast<std::size_t>(k)] = std::current_exception();
+            }
+            if (run.error) errors[static_cast<std::size_t>(k)] = run.error;
+            if (errors[static_cast<std::size_t>(k)] || child.count() == before) break;
+            x = perturbed(child.best() ? child.best()->layout : space.start);
         }
-        double f = 0.0;
-        try {
-            opt.optimize(x, f);
-        } catch (const nlopt::forced_stop&) {
-        } catch (const nlopt::roundoff_limited&) {
-        } catch (const std::exception&) {
-            // Invalid arguments or a generic failure that was not ours: report it unless the
-            // run had simply reached its budget.
-            if (!run.budget_stop && !run.error) errors[static_cast<std::size_t>(k)] = std::current_exception();
-        }
-        if (run.error) errors[static_cast<std::size_t>(k)] = run.error;
     });
     for (Evaluator& c : children) ev.absorb(c);
     for (const std::exception_ptr& e : errors)

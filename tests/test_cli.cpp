@@ -1,13 +1,7 @@
 // The droptort command line as a user runs it: exit codes, one-line errors, no partial files.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
-#include <filesystem>
-#include <algorithm>
-#include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
 
 #include "core/json_io.hpp"
 #include "core/simulation.hpp"
@@ -17,47 +11,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int code;
-    std::string out, err;
-};
+using test::CliRun;
 
-class Cli : public ::testing::Test {
+class Cli : public test::CliTest {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("droptort_cli_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
-    void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
-    static std::string slurp(const std::string& p) {
-        std::ifstream in(p);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    }
-    CliRun run(const std::string& args) const {
-        const std::string cmd = std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") + " 2>" + path("stderr");
-        const int status = std::system(cmd.c_str());
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(path("stdout")), slurp(path("stderr"))};
-    }
     // Bad input: exit 2, exactly one line on stderr naming 'needle', and no output file.
     void expect_rejected(const std::string& args, const std::string& needle) const {
-        const CliRun r = run(args + " --out " + path("out.json"));
-        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-        EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\nstderr: " << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        expect_one_line_error(run(args + " --out " + path("out.json")), needle);
         EXPECT_FALSE(fs::exists(path("out.json"))) << args;
         for (const auto& e : fs::directory_iterator(dir_))
             EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
     }
-
-    fs::path dir_;
 };
 
 TEST_F(Cli, GenerateThenSimulateReproducesTheLibrary) {

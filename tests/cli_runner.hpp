@@ -1,0 +1,76 @@
+#pragma once
+// Runs the droptort executable as a user would, in a scratch folder per test.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace droptort::test {
+
+struct CliRun {
+    int code;  // exit code, or 128 + signal
+    std::string out, err;
+};
+
+class CliTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = std::filesystem::temp_directory_path() /
+               ("droptort_cli_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        std::filesystem::remove_all(dir_);
+        std::filesystem::create_directories(dir_);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+
+    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+    static std::string slurp(const std::string& p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+    static int decode(int status) {
+        return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+    }
+    CliRun run(const std::string& args) const {
+        const std::string cmd =
+            std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") + " 2>" + path("stderr");
+        const int status = std::system(cmd.c_str());
+        return {decode(status), slurp(path("stdout")), slurp(path("stderr"))};
+    }
+    // Starts droptort in the background, sends 'sig' after 'after', and waits for it.
+    CliRun run_and_signal(const std::string& args, std::chrono::milliseconds after, int sig) const {
+        const pid_t pid = ::fork();
+        if (pid == 0) {
+            const std::string cmd = "exec " + std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") +
+                                    " 2>" + path("stderr");
+            ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+            ::_exit(127);
+        }
+        std::this_thread::sleep_for(after);
+        ::kill(pid, sig);
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        return {decode(status), slurp(path("stdout")), slurp(path("stderr"))};
+    }
+    // Bad input: exit 2, exactly one line on stderr naming 'needle'.
+    void expect_one_line_error(const CliRun& r, const std::string& needle) const {
+        EXPECT_EQ(r.code, 2) << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr: " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+
+    std::filesystem::path dir_;
+};
+
+}  // namespace droptort::test

@@ -1,0 +1,244 @@
+// The search layer through its library API: evaluator budget and determinism, the local
+// search's monotone best, every NLopt algorithm within its budget, the porosity constraint.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "core/union_area.hpp"
+#include "objectives/robustness.hpp"
+#include "objectives/subspace_objective.hpp"
+#include "objectives/tortuosity_objective.hpp"
+#include "search/evaluator.hpp"
+#include "search/nlopt_optimizer.hpp"
+#include "search/optimizer.hpp"
+#include "test_helpers.hpp"
+
+namespace droptort {
+namespace {
+
+ObjectiveSettings single() {
+    ObjectiveSettings s;
+    s.kind = "single";
+    return s;
+}
+
+struct SearchRun {
+    long count;
+    std::vector<EvalRecord> trace;
+    Improvement best;
+};
+
+SearchRun run_search(const Objective& obj, const std::string& optimizer, long evaluations,
+               const nlohmann::json& settings = nlohmann::json::object(), std::uint64_t seed = 1) {
+    Budget b;
+    b.max_evaluations = evaluations;
+    Evaluator ev(obj, b);
+    SearchRun r;
+    ev.set_sink([&](const EvalRecord& rec) { r.trace.push_back(rec); });
+    ev.evaluate_start();
+    make_optimizer(optimizer, settings)->run(ev, seed);
+    r.count = ev.count();
+    if (ev.best()) r.best = *ev.best();
+    return r;
+}
+
+TEST(Evaluator, BatchPastTheBudgetIsNotEvaluated) {
+    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, single(), 1);
+    Budget b;
+    b.max_evaluations = 3;
+    Evaluator ev(obj, b);
+    const auto x = obj.space().start;
+    const auto r = ev.evaluate(std::vector<std::vector<double>>(5, x));
+    EXPECT_TRUE(r[0] && r[1] && r[2]);
+    EXPECT_FALSE(r[3] || r[4]);
+    EXPECT_EQ(ev.count(), 3);
+    EXPECT_TRUE(ev.stopped());
+    EXPECT_EQ(ev.stop_reason(), "evaluations");
+    EXPECT_FALSE(ev.evaluate(x));
+}
+
+TEST(Evaluator, ReplayServesRecordsAndRejectsADifferentSearch) {
+    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, single(), 1);
+    Budget b;
+    b.max_evaluations = 10;
+    std::vector<EvalRecord> recs;
+    {
+        Evaluator ev(obj, b);
+        ev.set_sink([&](const EvalRecord& r) { recs.push_back(r); });
+        ev.evaluate_start();
+    }
+    ASSERT_EQ(recs.size(), 1u);
+    Evaluator again(obj, b);
+    again.set_replay(recs);
+    const auto e = again.evaluate_start();
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->value, recs[0].e.value);
+    Evaluator other(obj, b);
+    other.set_replay(recs);
+    std::vector<double> moved = obj.space().start;
+    moved[0] += 0.01;
+    EXPECT_THROW(other.evaluate(moved), std::runtime_error);
+}
+
+TEST(LocalSearch, BestNeverDecreasesAndBeatsTheStartWithin200Evaluations) {
+    MediumSpec spec;  // the default medium: overlapping, r = 0.05, porosity 0.7, seed 1
+    const TortuosityObjective obj(generate_medium(spec), SimParams{}, ObjectiveSettings{}, 1);
+    const SearchRun r = run_search(obj, "local-search", 200);
+    ASSERT_EQ(r.count, 200);
+    double prev = -INFINITY;
+    for (const EvalRecord& rec : r.trace) {
+        if (std::isnan(rec.best)) continue;
+        EXPECT_GE(rec.best, prev) << "evaluation " << rec.index;
+        prev = rec.best;
+    }
+    EXPECT_GT(r.best.e.value, r.trace.front().e.value);
+    EXPECT_GT(r.best.index, 1);
+}
+
+TEST(LocalSearch, ThreadCountDoesNotChangeTheTrace) {
+    const TortuosityObjective obj(test::random_medium(0.8, 2), SimParams{}, ObjectiveSettings{}, 3);
+    const nlohmann::json batch = {{"batch", 4}};
+    SearchRun one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = run_search(obj, "local-search", 41, batch);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = run_search(obj, "local-search", 41, batch);
+    }
+    ASSERT_EQ(one.trace.size(), two.trace.size());
+    for (std::size_t i = 0; i < one.trace.size(); ++i) {
+        EXPECT_EQ(one.trace[i].hash, two.trace[i].hash);
+        EXPECT_EQ(one.trace[i].e.value, two.trace[i].e.value);
+    }
+    EXPECT_EQ(one.best.layout, two.best.layout);
+}
+
+TEST(Nlopt, EveryAlgorithmRunsAndStopsAtItsBudget) {
+    // A small layout: 12 grains, 24 coordinates, the fast single objective.
+    MediumSpec spec;
+    spec.grain_count = 12;
+    spec.seed = 4;
+    const TortuosityObjective obj(generate_medium(spec), SimParams{}, single(), 1);
+    for (const NloptAlgorithmInfo& a : nlopt_algorithms()) {
+        const SearchRun r = run_search(obj, "nlopt:" + a.name, 40);
+        EXPECT_EQ(r.count, 40) << a.name;
+        EXPECT_EQ(r.trace.size(), 40u) << a.name;
+        for (std::size_t i = 0; i < r.trace.size(); ++i) EXPECT_EQ(r.trace[i].index, static_cast<long>(i + 1));
+    }
+}
+
+TEST(Nlopt, MultiStartIsDeterministicAcrossThreads) {
+    const TortuosityObjective obj(test::random_medium(0.8, 5), SimParams{}, single(), 1);
+    const nlohmann::json s = {{"starts", 3}};
+    SearchRun one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = run_search(obj, "nlopt:GN_CRS2_LM", 60, s, 7);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = run_search(obj, "nlopt:GN_CRS2_LM", 60, s, 7);
+    }
+    ASSERT_EQ(one.trace.size(), two.trace.size());
+    for (std::size_t i = 0; i < one.trace.size(); ++i) {
+        EXPECT_EQ(one.trace[i].hash, two.trace[i].hash) << i;
+        EXPECT_EQ(one.trace[i].stream, two.trace[i].stream);
+    }
+    EXPECT_EQ(one.best.e.value, two.best.e.value);
+}
+
+TEST(Constraints, BestLayoutKeepsThePorosityWithinTolerance) {
+    const Medium start = test::random_medium(0.7, 6);
+    ObjectiveSettings s = single();
+    s.porosity_tolerance = 0.01;
+    const TortuosityObjective obj(start, SimParams{}, s, 1);
+    for (const char* opt : {"random-search", "nlopt:LN_COBYLA", "local-search"}) {
+        const SearchRun r = run_search(obj, opt, 80);
+        const double phi = measured_porosity(with_layout(start, r.best.layout));
+        EXPECT_LE(std::abs(phi - obj.start_porosity()), 0.01 + 1e-12) << opt;
+        EXPECT_TRUE(r.best.e.feasible);
+        for (const EvalRecord& rec : r.trace)
+            if (rec.e.feasible) {
+                EXPECT_LE(rec.e.violation, 0.0);
+            }
+    }
+}
+
+TEST(Objective, StuckIsNeverAnImprovementAndRobustCountsStuckAsZero) {
+    std::vector<Grain> floor;
+    for (int i = 0; i < 20; ++i) floor.push_back({0.05 * i, 0.5, 0.04});
+    const Medium closed = test::medium_of(floor);
+    const TortuosityObjective s(closed, SimParams{}, single(), 1);
+    const Evaluation e = s.evaluate(s.space().start);
+    EXPECT_EQ(e.status, "stuck");
+    EXPECT_FALSE(e.feasible);
+    EXPECT_EQ(e.fitness, 0.0);
+    ObjectiveSettings r;
+    r.starts = 4;
+    const TortuosityObjective robust(closed, SimParams{}, r, 1);
+    const Evaluation er = robust.evaluate(robust.space().start);
+    EXPECT_EQ(er.stuck_fraction, 1.0);
+    EXPECT_EQ(er.value, 0.0);
+    EXPECT_FALSE(er.feasible);
+}
+
+TEST(Objective, RobustOffsetsAreCommonRandomNumbers) {
+    const Medium m = test::random_medium(0.7, 1);
+    const TortuosityObjective a(m, SimParams{}, ObjectiveSettings{}, 5), b(m, SimParams{}, ObjectiveSettings{}, 5);
+    const TortuosityObjective c(m, SimParams{}, ObjectiveSettings{}, 6);
+    EXPECT_EQ(a.start_xs(), b.start_xs());
+    EXPECT_NE(a.start_xs(), c.start_xs());
+    for (double x : a.start_xs()) EXPECT_LE(std::abs(x - 0.5), 1e-3);
+    EXPECT_EQ(a.evaluate(a.space().start).value, b.evaluate(b.space().start).value);
+}
+
+TEST(Robustness, HeldOutReportHasEveryLevel) {
+    const auto levels = held_out_robustness(test::random_medium(0.8, 1), SimParams{}, RobustnessSettings{10, {1e-9, 1e-3}}, 1);
+    ASSERT_EQ(levels.size(), 2u);
+    for (const auto& l : levels) {
+        EXPECT_EQ(l.starts, 10);
+        EXPECT_GE(l.mean_exited, 1.0);
+        EXPECT_LE(l.min, l.median);
+    }
+}
+
+TEST(Subspace, OnlyTheChosenGrainsMove) {
+    const Medium m = test::random_medium(0.7, 1);
+    const TortuosityObjective full(m, SimParams{}, single(), 1);
+    const SubspaceObjective sub(full, {2, 5});
+    ASSERT_EQ(sub.space().size(), 4u);
+    std::vector<double> x = sub.space().start;
+    for (double& v : x) v += 0.01;
+    const auto big = sub.expand(x);
+    for (std::size_t c = 0; c < big.size(); ++c) {
+        const int g = full.space().grain[c];
+        if (g == 2 || g == 5) EXPECT_NE(big[c], full.space().start[c]);
+        else EXPECT_EQ(big[c], full.space().start[c]);
+    }
+}
+
+TEST(Registry, UnknownNamesAndSettingsNameTheField) {
+    EXPECT_THROW(make_optimizer("nope"), InputError);
+    EXPECT_THROW(make_optimizer("nlopt:LN_FOO"), InputError);
+    try {
+        make_optimizer("local-search", {{"stepp", 1}});
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.field(), "optimizer_settings.stepp");
+    }
+    try {
+        make_optimizer("local-search", {{"batch", 0}});
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.field(), "optimizer_settings.batch");
+    }
+    EXPECT_GE(optimizer_list().size(), 14u);
+}
+
+}  // namespace
+}  // namespace droptort

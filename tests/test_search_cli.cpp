@@ -1,0 +1,140 @@
+// droptort search end to end: determinism across threads, bit-exact replay of best.json,
+// time budgets, Ctrl-C, kill and resume, bad configs.
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace droptort {
+namespace {
+
+using nlohmann::json;
+using test::CliRun;
+namespace fs = std::filesystem;
+
+class SearchCli : public test::CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        ASSERT_EQ(run("generate --porosity 0.8 --seed 2 --out " + path("m.json")).code, 0);
+    }
+    std::string search(const std::string& out, const std::string& extra) const {
+        return "search --quiet --medium " + path("m.json") + " --out " + path(out) + " " + extra;
+    }
+    // The trace without its wall-clock column.
+    std::vector<std::string> trace(const std::string& out) const {
+        std::vector<std::string> rows;
+        std::istringstream in(slurp(path(out + "/trace.csv")));
+        std::string line;
+        while (std::getline(in, line)) {
+            std::vector<std::string> cols;
+            std::string c;
+            std::istringstream l(line);
+            while (std::getline(l, c, ',')) cols.push_back(c);
+            if (cols.size() > 2) cols.erase(cols.begin() + 2);
+            std::string joined;
+            for (const auto& s : cols) joined += s + ",";
+            rows.push_back(joined);
+        }
+        return rows;
+    }
+    json best(const std::string& out) const { return json::parse(slurp(path(out + "/best.json"))); }
+};
+
+TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
+    const std::string opts = "--evaluations 30 --starts 4 --config " + path("cfg.json");
+    write("cfg.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 3}})");
+    ASSERT_EQ(run(search("a", opts + " --threads 1")).code, 0) << slurp(path("stderr"));
+    ASSERT_EQ(run(search("b", opts + " --threads 2")).code, 0);
+    EXPECT_EQ(best("a")["tortuosity"].get<double>(), best("b")["tortuosity"].get<double>());
+    EXPECT_EQ(best("a")["value"].get<double>(), best("b")["value"].get<double>());
+    const auto ta = trace("a"), tb = trace("b");
+    EXPECT_EQ(ta.size(), 31u);  // header + 30 evaluations
+    EXPECT_EQ(ta, tb);
+    EXPECT_TRUE(fs::exists(path("a/best.png")));
+    const json b = best("a");
+    EXPECT_EQ(b["schema"], "droptort.best/1");
+    EXPECT_EQ(b["robustness"].size(), 3u);
+    EXPECT_EQ(b["evaluations"].get<long>(), 30);
+}
+
+TEST_F(SearchCli, BestJsonReplaysBitForBit) {
+    ASSERT_EQ(run(search("s", "--evaluations 25 --starts 3")).code, 0);
+    const CliRun r = run("simulate --medium " + path("s/best.json") + " --replay");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("stored tortuosity"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("DIFFERENT"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
+    // And the JSON result equals the stored T exactly.
+    ASSERT_EQ(run("simulate --medium " + path("s/best.json") + " --out " + path("r.json")).code, 0);
+    EXPECT_EQ(json::parse(slurp(path("r.json")))["tortuosity"].get<double>(), best("s")["tortuosity"].get<double>());
+}
+
+TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
+    const CliRun r = run(search("t", "--objective single --evaluations 100000000 --time 1"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(best("t")["stop_reason"], "time");
+    EXPECT_GT(best("t")["evaluations"].get<long>(), 1);
+}
+
+TEST_F(SearchCli, CtrlCStopsAndKeepsTheBest) {
+    const CliRun r = run_and_signal(search("c", "--objective single --evaluations 100000000"),
+                                    std::chrono::milliseconds(1500), SIGINT);
+    EXPECT_EQ(r.code, 130) << r.err;
+    ASSERT_TRUE(fs::exists(path("c/best.json"))) << r.err;
+    EXPECT_EQ(best("c")["stop_reason"], "interrupted");
+    EXPECT_TRUE(fs::exists(path("c/trace.csv")));
+}
+
+TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
+    const std::string opts = "--objective single --evaluations 600";
+    ASSERT_EQ(run(search("full", opts)).code, 0);
+    // Stopped by its budget, then continued.
+    ASSERT_EQ(run(search("part", "--objective single --evaluations 50")).code, 0);
+    ASSERT_EQ(run("search --quiet --out " + path("part") + " --resume --evaluations 600").code, 0)
+        << slurp(path("stderr"));
+    EXPECT_EQ(best("part")["value"], best("full")["value"]);
+    EXPECT_EQ(best("part")["best_evaluation"], best("full")["best_evaluation"]);
+    EXPECT_EQ(trace("part"), trace("full"));
+    // Killed outright at several moments, then continued.
+    for (int ms : {250, 600}) {
+        const std::string out = "kill" + std::to_string(ms);
+        const CliRun killed = run_and_signal(search(out, opts), std::chrono::milliseconds(ms), SIGKILL);
+        ASSERT_EQ(killed.code, 128 + SIGKILL);
+        ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
+        ASSERT_TRUE(fs::exists(path(out + "/checkpoint.jsonl")));
+        const CliRun r = run("search --quiet --out " + path(out) + " --resume");
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(best(out)["value"], best("full")["value"]) << ms << " ms";
+        EXPECT_EQ(trace(out), trace("full")) << ms << " ms";
+    }
+}
+
+TEST_F(SearchCli, BadConfigsExit2NamingTheField) {
+    write("unknown.json", R"({"optimizer": "local-search", "colour": 1})");
+    write("setting.json", R"({"optimizer": "local-search", "optimizer_settings": {"step": -1}})");
+    write("budget.json", R"({"budget": {"evaluations": "many"}})");
+    write("broken.json", R"({"optimizer": )");
+    expect_one_line_error(run(search("x", "--config " + path("unknown.json"))), "colour: unknown key");
+    expect_one_line_error(run(search("x", "--config " + path("setting.json"))), "optimizer_settings.step: must be");
+    expect_one_line_error(run(search("x", "--config " + path("budget.json"))), "budget.evaluations: must be");
+    expect_one_line_error(run(search("x", "--config " + path("broken.json"))), "not valid JSON");
+    expect_one_line_error(run(search("x", "--optimizer nlopt:LN_NOPE")), "unknown NLopt algorithm");
+    expect_one_line_error(run(search("x", "--objective double")), "--objective: must be");
+    expect_one_line_error(run("search --out " + path("empty") + " --resume"), "no search to resume");
+    EXPECT_FALSE(fs::exists(path("x/best.json")));
+    ASSERT_EQ(run(search("y", "--objective single --evaluations 3")).code, 0);
+    expect_one_line_error(run(search("y", "--objective single --evaluations 3")), "already holds a search");
+}
+
+TEST_F(SearchCli, OptimizersListsEveryName) {
+    const CliRun r = run("optimizers");
+    ASSERT_EQ(r.code, 0);
+    for (const char* n : {"local-search", "random-search", "nlopt:LN_COBYLA", "nlopt:LN_BOBYQA",
+                          "nlopt:LN_NEWUOA_BOUND", "nlopt:LN_PRAXIS", "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX",
+                          "nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH",
+                          "nlopt:GN_MLSL_LDS", "nlopt:AUGLAG"})
+        EXPECT_NE(r.out.find(n), std::string::npos) << n;
+}
+
+}  // namespace
+}  // namespace droptort
