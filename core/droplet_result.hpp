@@ -14,6 +14,7 @@ struct PathPoint {
 
 struct AreaSample {
     double t, y_com, area;
+    double tension;  // mean spring tension (mean_spring_tension)
 };
 
 struct DropletResult {

@@ -67,4 +67,18 @@ ForceReport compute_forces(const SimParams& p, Droplet& d) {
     return rep;
 }
 
+double mean_spring_tension(const SimParams& p, const Droplet& d) {
+    const int n = d.n();
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const int j = i + 1 == n ? 0 : i + 1;
+        const double rx = d.x[i] - d.x[j], ry = d.y[i] - d.y[j];
+        const double len = std::sqrt(rx * rx + ry * ry);
+        if (!(len > 0.0)) continue;
+        const double vrel = ((d.vx[i] - d.vx[j]) * rx + (d.vy[i] - d.vy[j]) * ry) / len;
+        sum += std::abs(p.ks * (len - d.d0[i]) + p.kd * vrel);
+    }
+    return sum / n;
+}
+
 }  // namespace droptort

@@ -19,4 +19,8 @@ struct ForceReport {
 // half-step velocities of velocity Verlet, so the damping term uses them.
 ForceReport compute_forces(const SimParams& p, Droplet& d);
 
+// The interface's tension: mean over the springs of |ks (d - d0) + kd (v_i - v_j)·r̂|, the
+// spring force along the ring (the sigma of the Bond number, Eq. 10). For recordings only.
+double mean_spring_tension(const SimParams& p, const Droplet& d);
+
 }  // namespace droptort

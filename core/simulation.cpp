@@ -56,18 +56,21 @@ double start_height(const Medium& m, const SimParams& p) {
     return m.domain.height + m.max_radius() + 1.6 * p.R0;
 }
 
-double equilibrium_area(const SimParams& p) {
+EquilibriumRing equilibrium_ring(const SimParams& p) {
     SimParams q = p;
     q.gravity_x = q.gravity_y = 0.0;
     Droplet d = make_droplet(q, 0.0, 0.0);
     compute_forces(q, d);
     const long total = std::lround(0.05 / q.dt), tail = std::max(1L, std::lround(0.01 / q.dt));
-    double sum = 0.0;
+    double area = 0.0, tension = 0.0;
     for (long s = 0; s < total; ++s) {
         const ForceReport rep = verlet_step(q, nullptr, Broadphase::grid, d, nullptr);
-        if (s >= total - tail) sum += rep.area;
+        if (s >= total - tail) {
+            area += rep.area;
+            tension += mean_spring_tension(q, d);
+        }
     }
-    return sum / static_cast<double>(tail);
+    return {area / static_cast<double>(tail), tension / static_cast<double>(tail)};
 }
 
 DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,
@@ -113,7 +116,7 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
             area_max = std::max(area_max, rep.area);
         }
         if (opt.record_area_every > 0 && s % opt.record_area_every == 0)
-            res.area.push_back({t, cy, rep.area});
+            res.area.push_back({t, cy, rep.area, mean_spring_tension(p, d)});
         const bool exited = cy < 0.0;
         if (exited || s % p.path_sample_interval == 0) {
             path += clipped_length(sx, sy, cx, cy, H);
@@ -123,6 +126,17 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
         }
         if (exited) {
             res.status = Status::exited;
+            // The droplet relaxing below the medium, for the area recording only.
+            const long tail = opt.record_area_every > 0 ? std::lround(opt.record_after_exit / p.dt) : 0;
+            std::vector<std::uint8_t> after(tail > 0 ? touched.size() : 0);  // not the traversal's contacts
+            for (long k = 1; k <= tail; ++k) {
+                const ForceReport r2 = verlet_step(p, &grid, opt.broadphase, d, after.data());
+                if ((s + k) % opt.record_area_every == 0) {
+                    double tx, ty;
+                    centre_of_mass(d, tx, ty);
+                    res.area.push_back({static_cast<double>(s + k) * p.dt, ty, r2.area, mean_spring_tension(p, d)});
+                }
+            }
             break;
         }
         if (cy < ref_y - p.stuck_drop) {

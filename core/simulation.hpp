@@ -19,14 +19,20 @@ struct SimOptions {
     double reference_area = 0.0;  // S0 if already known (0: compute when needed)
     Broadphase broadphase = Broadphase::grid;
     double start_y = 0.0;         // 0: the default start height, start_height()
+    double record_after_exit = 0.0;  // keep recording the area this long after the exit (Fig. 5)
 };
 
 // Default start: centre at H + r_max + 1.6 R0, above every grain (DESIGN §3).
 double start_height(const Medium& m, const SimParams& p);
 
-// S0: the free-fall equilibrium area. Uniform gravity does not deform the ring, so this
-// relaxes the ring without gravity for 0.05 time units and averages the last 0.01.
-double equilibrium_area(const SimParams& p);
+// The free-fall equilibrium ring. Uniform gravity does not deform the ring, so this relaxes
+// it without gravity for 0.05 time units and averages the last 0.01.
+struct EquilibriumRing {
+    double area;     // S0, the reference of the area ratio S/S0
+    double tension;  // mean spring tension (mean_spring_tension), the Bond number's sigma
+};
+EquilibriumRing equilibrium_ring(const SimParams& p);
+inline double equilibrium_area(const SimParams& p) { return equilibrium_ring(p).area; }
 
 // One droplet from x0 at rest. Allocates only at the start (and for recordings).
 DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,

@@ -61,6 +61,27 @@ void PendingFile::commit() {
     committed_ = true;
 }
 
+std::vector<nlohmann::json> read_json_lines_truncating(const fs::path& file) {
+    std::vector<nlohmann::json> out;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return out;
+    std::string line;
+    std::uintmax_t good = 0, pos = 0;
+    while (std::getline(in, line)) {
+        if (in.eof()) break;  // no newline: the writer was killed inside this line
+        pos += line.size() + 1;
+        try {
+            out.push_back(nlohmann::json::parse(line));
+        } catch (const nlohmann::json::parse_error&) {
+            break;
+        }
+        good = pos;
+    }
+    in.close();
+    if (good != fs::file_size(file)) fs::resize_file(file, good);
+    return out;
+}
+
 void prepare_output(const std::string& path, const std::string& flag) {
     if (path.empty()) throw InputError(flag, "needs a file name");
     const fs::path p(path);

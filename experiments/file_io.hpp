@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace droptort {
 
@@ -30,6 +31,11 @@ private:
     std::filesystem::path dest_, temp_;
     bool committed_ = false;
 };
+
+// The whole lines of a JSON Lines file that an append-and-flush writer may have been killed
+// in: reading stops at the first torn or malformed line and the file is cut back to the
+// lines before it. A missing file gives no lines.
+std::vector<nlohmann::json> read_json_lines_truncating(const std::filesystem::path& file);
 
 // Output destination check before any work: the parent folder is created, the name must not
 // be a directory. Throws InputError naming the flag.

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
         {"simulate", add_simulate_command(app, global)},
         {"search", add_search_command(app, global)},
         {"optimizers", add_optimizers_command(app, global)},
+        {"sweep", add_sweep_command(app, global)},
     };
     for (auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
         sub->fallthrough();  // global flags are accepted after the subcommand too

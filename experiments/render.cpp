@@ -10,6 +10,26 @@
 
 namespace droptort {
 
+namespace {
+
+// Strokes a centre-of-mass path wrapped into the periodic frame, broken where it crosses
+// the seam (the droplet's own x is unwrapped).
+void stroke_wrapped_path(cairo_t* cr, const std::vector<PathPoint>& path, double W, bool periodic) {
+    if (path.empty()) return;
+    auto wrap = [&](double x) { return periodic ? x - W * std::floor(x / W) : x; };
+    double prev = wrap(path.front().x);
+    cairo_move_to(cr, prev, path.front().y);
+    for (const PathPoint& q : path) {
+        const double x = wrap(q.x);
+        if (std::abs(x - prev) > 0.5 * W) cairo_move_to(cr, x, q.y);
+        else cairo_line_to(cr, x, q.y);
+        prev = x;
+    }
+    cairo_stroke(cr);
+}
+
+}  // namespace
+
 void render_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
                 double start_y, const RenderOptions& opt) {
     const double W = m.domain.width, H = m.domain.height;
@@ -69,21 +89,7 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
     cairo_set_dash(cr, nullptr, 0, 0);
 
     auto wrap = [&](double x) { return m.domain.periodic_x ? x - W * std::floor(x / W) : x; };
-    auto draw_path = [&](const std::vector<PathPoint>& path) {
-        double prev = wrap(path.front().x);
-        cairo_move_to(cr, prev, path.front().y);
-        for (const PathPoint& q : path) {
-            const double x = wrap(q.x);
-            if (std::abs(x - prev) > 0.5 * W) {  // crossed the periodic boundary: break the line
-                cairo_stroke(cr);
-                cairo_move_to(cr, x, q.y);
-            } else {
-                cairo_line_to(cr, x, q.y);
-            }
-            prev = x;
-        }
-        cairo_stroke(cr);
-    };
+    auto draw_path = [&](const std::vector<PathPoint>& path) { stroke_wrapped_path(cr, path, W, m.domain.periodic_x); };
     for (const auto& path : opt.thin_paths) {
         if (path.empty()) continue;
         cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
@@ -123,6 +129,62 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
         cairo_move_to(cr, 8, 18);
         cairo_show_text(cr, opt.title.c_str());
     }
+    cairo_destroy(cr);
+    const cairo_status_t st = cairo_surface_write_to_png(surf, path.c_str());
+    cairo_surface_destroy(surf);
+    if (st != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error("cannot write PNG '" + path + "': " + cairo_status_to_string(st));
+}
+
+void render_occupancy_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
+                          double start_y, const std::string& title) {
+    const double W = m.domain.width, H = m.domain.height;
+    const double margin = 0.04 * W;
+    const int w_px = 700;
+    const double s = w_px / (W + 2 * margin);
+    const double y_lo = -0.12 * H, y_hi = start_y + 0.06 * H;
+    const int h_px = static_cast<int>(std::ceil((y_hi - y_lo) * s));
+    cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w_px, h_px);
+    cairo_t* cr = cairo_create(surf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_translate(cr, margin * s, y_hi * s);
+    cairo_scale(cr, s, -s);
+    const double px = 1.0 / s;
+    auto wrap = [&](double x) { return m.domain.periodic_x ? x - W * std::floor(x / W) : x; };
+    // Exited droplets' paths in light grey, under everything.
+    cairo_set_source_rgba(cr, 0.55, 0.55, 0.55, 0.6);
+    cairo_set_line_width(cr, 0.8 * px);
+    for (const DropletResult& d : drops)
+        if (d.status == Status::exited) stroke_wrapped_path(cr, d.path, W, m.domain.periodic_x);
+    // Occupancy: a faint dot per recorded centre position; time spent accumulates darkness.
+    cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.03);
+    for (const DropletResult& d : drops)
+        for (const PathPoint& q : d.path) {
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, wrap(q.x), q.y, 2.0 * px, 0, 2 * std::numbers::pi);
+            cairo_fill(cr);
+        }
+    // Grains as wireframe, periodic images cut at the box's sides.
+    cairo_save(cr);
+    cairo_rectangle(cr, 0, -H, W, 3 * H);
+    cairo_clip(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.2, 0.45);
+    cairo_set_line_width(cr, 1.0 * px);
+    for (const Grain& g : m.grains)
+        for (double shift : {-W, 0.0, W}) {
+            if (shift != 0.0 && !m.domain.periodic_x) continue;
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, g.x + shift, g.y, g.r, 0, 2 * std::numbers::pi);
+            cairo_stroke(cr);
+        }
+    cairo_restore(cr);
+    cairo_identity_matrix(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 14);
+    cairo_move_to(cr, 8, 18);
+    cairo_show_text(cr, title.c_str());
     cairo_destroy(cr);
     const cairo_status_t st = cairo_surface_write_to_png(surf, path.c_str());
     cairo_surface_destroy(surf);

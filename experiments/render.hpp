@@ -20,4 +20,9 @@ struct RenderOptions {
 void render_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
                 double start_y, const RenderOptions& opt = {});
 
+// Fig. 3 of the paper: centre-of-mass positions of many droplets alpha-blended (where
+// droplets linger it darkens), the paths of those that exited in grey, grains as wireframe.
+void render_occupancy_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
+                          double start_y, const std::string& title);
+
 }  // namespace droptort

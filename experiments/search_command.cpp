@@ -89,36 +89,14 @@ void write_trace_row(std::FILE* f, const EvalRecord& r) {
                  r.e.tortuosity, r.e.stuck_fraction, r.e.steps);
 }
 
-// Reads checkpoint records; a torn last line (the run was killed while writing it) is dropped
-// and the file cut back to the last whole line.
+// Checkpoint records after the header line (a torn last line is dropped by the reader).
 std::vector<EvalRecord> read_checkpoint(const fs::path& file) {
+    const auto lines = read_json_lines_truncating(file);
     std::vector<EvalRecord> out;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return out;
-    std::string line;
-    std::uintmax_t good = 0, pos = 0;
-    long n = 0;
-    while (std::getline(in, line)) {
-        const bool whole = !in.eof();
-        pos += line.size() + 1;
-        if (!whole) break;
-        ++n;
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(line);
-        } catch (const nlohmann::json::parse_error&) {
-            break;
-        }
-        if (n == 1) {
-            if (j.value("schema", "") != "droptort.checkpoint/1")
-                throw InputError("--resume", "'" + file.string() + "' is not a droptort checkpoint");
-        } else {
-            out.push_back(record_from_json(j, file.string() + ":" + std::to_string(n)));
-        }
-        good = pos;
-    }
-    in.close();
-    if (good > 0 && good != fs::file_size(file)) fs::resize_file(file, good);
+    if (!lines.empty() && lines.front().value("schema", "") != "droptort.checkpoint/1")
+        throw InputError("--resume", "'" + file.string() + "' is not a droptort checkpoint");
+    for (std::size_t n = 1; n < lines.size(); ++n)
+        out.push_back(record_from_json(lines[n], file.string() + ":" + std::to_string(n + 1)));
     return out;
 }
 
@@ -208,9 +186,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         const long replayed = static_cast<long>(replay.size());
         ev.set_replay(std::move(replay));
 
+        const bool need_header = !fs::exists(ckpt) || fs::file_size(ckpt) == 0 || !f->resume;
         std::FILE* ck = std::fopen(ckpt.c_str(), f->resume ? "ab" : "wb");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
-        if (!f->resume) std::fprintf(ck, "{\"schema\":\"droptort.checkpoint/1\"}\n");
+        if (need_header) std::fprintf(ck, "{\"schema\":\"droptort.checkpoint/1\"}\n");
         const fs::path trace_partial = out / "trace.csv.partial";
         std::FILE* tr = std::fopen(trace_partial.c_str(), "wb");
         if (!tr) throw std::runtime_error("cannot write '" + trace_partial.string() + "'");

@@ -1,0 +1,114 @@
+#include "experiments/sweep_config.hpp"
+
+#include <cmath>
+
+#include "core/input_error.hpp"
+#include "core/json_io.hpp"
+#include "core/json_object.hpp"
+
+namespace droptort {
+
+namespace {
+
+std::vector<double> doubles(JsonObject& o, const char* key, std::vector<double> fallback) {
+    const nlohmann::json* v = o.raw(key);
+    if (!v) return fallback;
+    if (!v->is_array() || v->empty()) throw InputError(o.path_of(key), "must be a non-empty array of numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v->size(); ++i)
+        out.push_back(json_double((*v)[i], o.path_of(key) + "[" + std::to_string(i) + "]"));
+    return out;
+}
+
+void require(bool ok, const std::string& field, const std::string& range) {
+    if (!ok) throw InputError(field, "must be " + range);
+}
+
+bool porosity_ok(double p) { return p > 0.0 && p < 1.0; }
+
+}  // namespace
+
+SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& where) {
+    JsonObject o(j, where);
+    SweepConfig c;
+    std::string schema;
+    if (o.get("schema", schema) && schema != kSweepSchema)
+        throw InputError(o.path_of("schema"), std::string("must be \"") + kSweepSchema + "\"");
+    c.porosities = doubles(o, "porosities", c.porosities);
+    for (std::size_t i = 0; i < c.porosities.size(); ++i)
+        require(porosity_ok(c.porosities[i]), o.path_of("porosities") + "[" + std::to_string(i) + "]", "in (0, 1)");
+    o.get("media", c.media);
+    o.get("droplets", c.droplets);
+    o.get("radius", c.radius);
+    o.get("radius_max", c.radius_max);
+    o.get("seed", c.seed);
+    o.get("averaging_chunk", c.averaging_chunk);
+    if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
+    require(c.media >= 1 && c.media <= 100000, o.path_of("media"), "an integer in [1, 100000]");
+    require(c.droplets >= 1 && c.droplets <= 100000, o.path_of("droplets"), "an integer in [1, 100000]");
+    require(c.radius > 0.0 && c.radius < 0.5, o.path_of("radius"), "in (0, 0.5)");
+    require(c.radius_max == 0.0 || (c.radius_max >= c.radius && c.radius_max < 0.5), o.path_of("radius_max"),
+            "0 or in [radius, 0.5)");
+    require(c.averaging_chunk >= 1, o.path_of("averaging_chunk"), "an integer >= 1");
+    if (const nlohmann::json* f = o.raw("fig3")) {
+        JsonObject fo(*f, o.path_of("fig3"));
+        fo.get("porosity", c.fig3.porosity);
+        fo.get("droplets", c.fig3.droplets);
+        fo.get("seed", c.fig3.seed);
+        fo.finish();
+        require(porosity_ok(c.fig3.porosity), fo.path_of("porosity"), "in (0, 1)");
+        require(c.fig3.droplets >= 0 && c.fig3.droplets <= 100000, fo.path_of("droplets"), "an integer in [0, 100000]");
+    }
+    if (const nlohmann::json* f = o.raw("fig5")) {
+        JsonObject fo(*f, o.path_of("fig5"));
+        fo.get("porosity", c.fig5.porosity);
+        fo.get("gap", c.fig5.gap);
+        fo.get("seed", c.fig5.seed);
+        fo.finish();
+        require(c.fig5.porosity == 0.0 || porosity_ok(c.fig5.porosity), fo.path_of("porosity"), "0 (skip) or in (0, 1)");
+        require(c.fig5.gap >= 0.0 && c.fig5.gap <= 10.0, fo.path_of("gap"), "in [0, 10]");
+    }
+    if (const nlohmann::json* f = o.raw("sensitivity")) {
+        JsonObject fo(*f, o.path_of("sensitivity"));
+        fo.get("porosity", c.sensitivity.porosity);
+        fo.get("media", c.sensitivity.media);
+        fo.get("droplets", c.sensitivity.droplets);
+        c.sensitivity.dt = doubles(fo, "dt", c.sensitivity.dt);
+        std::vector<double> iv(c.sensitivity.path_sample_interval.begin(), c.sensitivity.path_sample_interval.end());
+        iv = doubles(fo, "path_sample_interval", iv);
+        c.sensitivity.path_sample_interval.clear();
+        for (double v : iv) {
+            require(v >= 1 && v <= 1e6 && v == std::floor(v), fo.path_of("path_sample_interval"), "integers in [1, 1000000]");
+            c.sensitivity.path_sample_interval.push_back(static_cast<int>(v));
+        }
+        fo.finish();
+        require(porosity_ok(c.sensitivity.porosity), fo.path_of("porosity"), "in (0, 1)");
+        require(c.sensitivity.media >= 0 && c.sensitivity.media <= 10000, fo.path_of("media"), "an integer in [0, 10000] (0: skip)");
+        require(c.sensitivity.droplets >= 1 && c.sensitivity.droplets <= 100000, fo.path_of("droplets"), "an integer in [1, 100000]");
+        for (double dt : c.sensitivity.dt) require(dt > 0.0 && dt <= 1e-2, fo.path_of("dt"), "values in (0, 0.01]");
+    }
+    o.finish();
+    return c;
+}
+
+nlohmann::json sweep_config_to_json(const SweepConfig& c) {
+    return {{"schema", kSweepSchema},
+            {"porosities", c.porosities},
+            {"media", c.media},
+            {"droplets", c.droplets},
+            {"radius", c.radius},
+            {"radius_max", c.radius_max},
+            {"seed", c.seed},
+            {"params", params_to_json(c.params)},
+            {"averaging_chunk", c.averaging_chunk},
+            {"fig3", {{"porosity", c.fig3.porosity}, {"droplets", c.fig3.droplets}, {"seed", c.fig3.seed}}},
+            {"fig5", {{"porosity", c.fig5.porosity}, {"gap", c.fig5.gap}, {"seed", c.fig5.seed}}},
+            {"sensitivity",
+             {{"porosity", c.sensitivity.porosity},
+              {"media", c.sensitivity.media},
+              {"droplets", c.sensitivity.droplets},
+              {"dt", c.sensitivity.dt},
+              {"path_sample_interval", c.sensitivity.path_sample_interval}}}};
+}
+
+}  // namespace droptort
