@@ -50,6 +50,19 @@ protected:
     }
     // Starts droptort in the background, sends 'sig' after 'after', and waits for it.
     CliRun run_and_signal(const std::string& args, std::chrono::milliseconds after, int sig) const {
+        return run_and_signal_when(args, [after, t0 = std::chrono::steady_clock::now()] {
+            return std::chrono::steady_clock::now() - t0 >= after;
+        }, sig);
+    }
+    // The number of whole lines in a file (0 if missing).
+    static long lines_in(const std::string& p) {
+        const std::string s = slurp(p);
+        return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
+    }
+    // Starts droptort in the background, sends 'sig' once ready() holds (polled every 2 ms,
+    // at most 30 s), and waits for it.
+    template <class Ready>
+    CliRun run_and_signal_when(const std::string& args, Ready ready, int sig) const {
         const pid_t pid = ::fork();
         if (pid == 0) {
             const std::string cmd = "exec " + std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") +
@@ -57,7 +70,9 @@ protected:
             ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
             ::_exit(127);
         }
-        std::this_thread::sleep_for(after);
+        const auto t0 = std::chrono::steady_clock::now();
+        while (!ready() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
         ::kill(pid, sig);
         int status = 0;
         ::waitpid(pid, &status, 0);

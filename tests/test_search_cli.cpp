@@ -96,16 +96,18 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
     EXPECT_EQ(best("part")["best_evaluation"], best("full")["best_evaluation"]);
     EXPECT_EQ(trace("part"), trace("full"));
     // Killed outright at several moments, then continued.
-    for (int ms : {250, 600}) {
-        const std::string out = "kill" + std::to_string(ms);
-        const CliRun killed = run_and_signal(search(out, opts), std::chrono::milliseconds(ms), SIGKILL);
+    // Killed once 100 and once 350 evaluations are checkpointed (header line + records).
+    for (long at : {101, 351}) {
+        const std::string out = "kill" + std::to_string(at);
+        const std::string ckpt = path(out + "/checkpoint.jsonl");
+        const CliRun killed = run_and_signal_when(search(out, opts), [&] { return lines_in(ckpt) >= at; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
         ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
         ASSERT_TRUE(fs::exists(path(out + "/checkpoint.jsonl")));
         const CliRun r = run("search --quiet --out " + path(out) + " --resume");
         ASSERT_EQ(r.code, 0) << r.err;
-        EXPECT_EQ(best(out)["value"], best("full")["value"]) << ms << " ms";
-        EXPECT_EQ(trace(out), trace("full")) << ms << " ms";
+        EXPECT_EQ(best(out)["value"], best("full")["value"]) << at;
+        EXPECT_EQ(trace(out), trace("full")) << at;
     }
 }
 

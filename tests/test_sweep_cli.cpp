@@ -1,0 +1,85 @@
+// droptort sweep end to end: outputs, thread-count independence, resume after a kill.
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace droptort {
+namespace {
+
+using nlohmann::json;
+using test::CliRun;
+namespace fs = std::filesystem;
+
+class SweepCli : public test::CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        write("tiny.json", R"({"porosities": [0.6, 0.8], "media": 3, "droplets": 4, "averaging_chunk": 2,
+            "fig3": {"droplets": 5}, "fig5": {"porosity": 0.8},
+            "sensitivity": {"media": 1, "droplets": 3, "dt": [2e-5, 4e-5], "path_sample_interval": [1, 10]}})");
+        write("medium.json", R"({"porosities": [0.6, 0.75, 0.9], "media": 40, "droplets": 6,
+            "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})");
+    }
+    json summary(const std::string& out) const { return json::parse(slurp(path(out + "/summary.json"))); }
+};
+
+TEST_F(SweepCli, TinySweepWritesEveryOutput) {
+    const CliRun r = run("sweep --quiet --config " + path("tiny.json") + " --out " + path("s"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"summary.json", "fig4/droplets.csv", "fig4/media.csv", "fig7/averages.csv",
+                          "fig3/occupancy.png", "fig5/area.csv", "sensitivity/paired.csv"})
+        EXPECT_TRUE(fs::exists(path(std::string("s/") + f))) << f;
+    const json s = summary("s");
+    ASSERT_EQ(s["per_porosity"].size(), 2u);
+    for (const auto& p : s["per_porosity"]) {
+        EXPECT_EQ(p["media"], 3);
+        EXPECT_EQ(p["droplets"], 12);
+        EXPECT_EQ(p["exited"].get<long>() + p["stuck"].get<long>() + p["failed"].get<long>(), 12);
+    }
+    EXPECT_GT(s["bond"]["equilibrium"].get<double>(), 0.0);
+    EXPECT_EQ(s["sensitivity"]["variants"].size(), 4u);
+    // The reference variant pairs with itself exactly.
+    EXPECT_EQ(s["sensitivity"]["variants"][0]["mean_difference"].get<double>(), 0.0);
+    // 2 porosities x 3 media x 4 droplets + header.
+    const std::string csv = slurp(path("s/fig4/droplets.csv"));
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 25);
+}
+
+TEST_F(SweepCli, OneAndTwoThreadsGiveIdenticalOutput) {
+    ASSERT_EQ(run("sweep --quiet --threads 1 --config " + path("tiny.json") + " --out " + path("a")).code, 0);
+    ASSERT_EQ(run("sweep --quiet --threads 2 --config " + path("tiny.json") + " --out " + path("b")).code, 0);
+    for (const char* f : {"fig4/droplets.csv", "fig4/media.csv", "fig7/averages.csv", "fig5/area.csv",
+                          "sensitivity/paired.csv"})
+        EXPECT_EQ(slurp(path(std::string("a/") + f)), slurp(path(std::string("b/") + f))) << f;
+    json sa = summary("a"), sb = summary("b");
+    sa.erase("sweep_seconds_this_run");
+    sb.erase("sweep_seconds_this_run");
+    EXPECT_EQ(sa, sb);
+}
+
+TEST_F(SweepCli, ResumedSweepEqualsAnUninterruptedOne) {
+    ASSERT_EQ(run("sweep --quiet --config " + path("medium.json") + " --out " + path("full")).code, 0);
+    // Killed once a third of the 120 media are checkpointed.
+    const std::string ckpt = path("part/checkpoint.jsonl");
+    const CliRun killed = run_and_signal_when("sweep --quiet --config " + path("medium.json") + " --out " + path("part"),
+                                              [&] { return lines_in(ckpt) >= 40; }, SIGKILL);
+    ASSERT_EQ(killed.code, 128 + SIGKILL);
+    ASSERT_FALSE(fs::exists(path("part/summary.json"))) << "the sweep finished before the kill";
+    const CliRun r = run("sweep --quiet --config " + path("medium.json") + " --out " + path("part"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(path("part/fig4/droplets.csv")), slurp(path("full/fig4/droplets.csv")));
+    EXPECT_EQ(summary("part")["per_porosity"], summary("full")["per_porosity"]);
+    EXPECT_EQ(summary("part")["fits"], summary("full")["fits"]);
+}
+
+TEST_F(SweepCli, BadConfigsAndAnotherSweepInTheFolder) {
+    write("bad.json", R"({"porosities": [0.5, 1.2]})");
+    write("unknown.json", R"({"media": 2, "colour": 1})");
+    expect_one_line_error(run("sweep --config " + path("bad.json") + " --out " + path("x")), "porosities[1]: must be in (0, 1)");
+    expect_one_line_error(run("sweep --config " + path("unknown.json") + " --out " + path("x")), "colour: unknown key");
+    ASSERT_EQ(run("sweep --quiet --config " + path("tiny.json") + " --out " + path("y")).code, 0);
+    expect_one_line_error(run("sweep --config " + path("medium.json") + " --out " + path("y")), "another config");
+}
+
+}  // namespace
+}  // namespace droptort
