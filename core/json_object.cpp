@@ -1,5 +1,6 @@
 #include "core/json_object.hpp"
 
+#include <charconv>
 #include <limits>
 
 #include "core/input_error.hpp"
@@ -91,6 +92,21 @@ bool JsonObject::get(const char* key, std::string& out) {
         throw InputError(path_of(key), std::string("must be a string (got ") + v->type_name() + ")");
     out = v->get<std::string>();
     return true;
+}
+
+bool JsonObject::get(const char* key, std::vector<double>& out) {
+    const nlohmann::json* v = raw(key);
+    if (!v) return false;
+    if (!v->is_array() || v->empty()) throw InputError(path_of(key), "must be a non-empty array of numbers");
+    out.clear();
+    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(json_double((*v)[i], path_of(key) + "[" + std::to_string(i) + "]"));
+    return true;
+}
+
+std::string number_text(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
+    return std::string(buf, r.ptr);
 }
 
 void JsonObject::finish() const {

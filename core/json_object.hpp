@@ -5,6 +5,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 namespace droptort {
 
@@ -20,6 +21,8 @@ public:
     bool get(const char* key, std::uint64_t& out);
     bool get(const char* key, bool& out);
     bool get(const char* key, std::string& out);
+    // A non-empty array of numbers.
+    bool get(const char* key, std::vector<double>& out);
     // The raw value of an optional field (nullptr when absent); the caller checks its type.
     const nlohmann::json* raw(const char* key);
     // A required field: throws InputError naming it when absent.
@@ -38,5 +41,8 @@ private:
 // Type-checked conversions of a value at a path (used for array elements too).
 double json_double(const nlohmann::json& v, const std::string& path);
 long json_integer(const nlohmann::json& v, const std::string& path, long lo, long hi);
+
+// A number as error messages show it: the shortest text that reads back exactly.
+std::string number_text(double v);
 
 }  // namespace droptort

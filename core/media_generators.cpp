@@ -3,21 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 #include "core/random_stream.hpp"
 #include "core/union_area.hpp"
 
 namespace droptort {
 namespace {
-
-std::string num(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
 
 double r_hi(const MediumSpec& s) { return s.radius_max > s.radius ? s.radius_max : s.radius; }
 
@@ -26,21 +19,21 @@ double r_hi(const MediumSpec& s) { return s.radius_max > s.radius ? s.radius_max
 void MediumSpec::validate() const {
     const double W = domain.width, H = domain.height;
     if (!(std::isfinite(W) && W > 0.0 && W <= 1e6))
-        throw InputError("width", "must be in (0, 1e6] (got " + num(W) + ")");
+        throw InputError("width", "must be in (0, 1e6] (got " + number_text(W) + ")");
     if (!(std::isfinite(H) && H > 0.0 && H <= 1e6))
-        throw InputError("height", "must be in (0, 1e6] (got " + num(H) + ")");
+        throw InputError("height", "must be in (0, 1e6] (got " + number_text(H) + ")");
     if (grain_count < 0 && !(porosity > 0.0 && porosity < 1.0))
-        throw InputError("porosity", "must be in (0, 1) (got " + num(porosity) + ")");
+        throw InputError("porosity", "must be in (0, 1) (got " + number_text(porosity) + ")");
     if (grain_count > 10000000)
         throw InputError("count", "must be in [0, 10000000] (got " + std::to_string(grain_count) + ")");
     const double half = 0.5 * std::min(W, H);
     if (!(std::isfinite(radius) && radius > 0.0 && radius < half))
-        throw InputError("radius", "must be in (0, " + num(half) + ") (got " + num(radius) + ")");
+        throw InputError("radius", "must be in (0, " + number_text(half) + ") (got " + number_text(radius) + ")");
     if (radius_max != 0.0 && !(std::isfinite(radius_max) && radius_max >= radius && radius_max < half))
-        throw InputError("radius_max", "must be 0 or in [radius, " + num(half) + ") (got " +
-                                           num(radius_max) + ")");
+        throw InputError("radius_max", "must be 0 or in [radius, " + number_text(half) + ") (got " +
+                                           number_text(radius_max) + ")");
     if (!(std::isfinite(gap_factor) && gap_factor >= 0.0 && gap_factor <= 10.0))
-        throw InputError("gap", "must be in [0, 10] (got " + num(gap_factor) + ")");
+        throw InputError("gap", "must be in [0, 10] (got " + number_text(gap_factor) + ")");
     if (max_attempts_per_grain < 1)
         throw InputError("max_attempts_per_grain", "must be >= 1");
 }
@@ -108,9 +101,9 @@ Medium generate_medium(const MediumSpec& spec) {
             if (!placed) {
                 throw InputError(
                     "porosity",
-                    "non-overlapping grains cannot reach porosity " + num(spec.porosity) +
+                    "non-overlapping grains cannot reach porosity " + number_text(spec.porosity) +
                         ": random sequential addition placed only " + std::to_string(i) + " of " +
-                        std::to_string(n) + " grains (gap " + num(spec.gap_factor) +
+                        std::to_string(n) + " grains (gap " + number_text(spec.gap_factor) +
                         " r; jamming limits the coverage near 0.547/(1+gap/2)^2), try a larger porosity");
             }
         }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 
 namespace droptort {
 
@@ -16,10 +16,7 @@ double Medium::max_radius() const {
 
 void Medium::validate() const {
     auto bad = [](const std::string& field, const std::string& range, double v) {
-        std::ostringstream s;
-        s.precision(17);
-        s << "must be " << range << " (got " << v << ")";
-        throw InputError(field, s.str());
+        throw InputError(field, "must be " + range + " (got " + number_text(v) + ")");
     };
     const double W = domain.width, H = domain.height;
     if (!(std::isfinite(W) && W > 0.0 && W <= 1e6)) bad("domain.width", "in (0, 1e6]", W);

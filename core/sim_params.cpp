@@ -1,22 +1,14 @@
 #include "core/sim_params.hpp"
 
 #include <cmath>
-#include <sstream>
-
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 
 namespace droptort {
 namespace {
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
-}
-
 void require(bool ok, const char* field, const char* range, double value) {
-    if (!ok) throw InputError(field, std::string("must be ") + range + " (got " + fmt(value) + ")");
+    if (!ok) throw InputError(field, std::string("must be ") + range + " (got " + number_text(value) + ")");
 }
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }

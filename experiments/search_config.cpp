@@ -16,11 +16,7 @@ ObjectiveSettings objective_from_json(const nlohmann::json& j, const std::string
     o.get("kind", s.kind);
     o.get("starts", s.starts);
     o.get("jitter", s.jitter);
-    if (const nlohmann::json* u = o.raw("offsets")) {
-        if (!u->is_array()) throw InputError(o.path_of("offsets"), "must be an array of numbers");
-        for (std::size_t i = 0; i < u->size(); ++i)
-            s.offsets.push_back(json_double((*u)[i], o.path_of("offsets") + "[" + std::to_string(i) + "]"));
-    }
+    o.get("offsets", s.offsets);
     o.get("stuck_value", s.stuck_value);
     o.get("max_stuck_fraction", s.max_stuck_fraction);
     o.get("porosity_tolerance", s.porosity_tolerance);
@@ -91,12 +87,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
     if (const nlohmann::json* r = o.raw("robustness")) {
         JsonObject ro(*r, o.path_of("robustness"));
         ro.get("starts", c.robustness.starts);
-        if (const nlohmann::json* e = ro.raw("epsilons")) {
-            if (!e->is_array() || e->empty()) throw InputError(ro.path_of("epsilons"), "must be a non-empty array of numbers");
-            c.robustness.epsilons.clear();
-            for (std::size_t i = 0; i < e->size(); ++i)
-                c.robustness.epsilons.push_back(json_double((*e)[i], ro.path_of("epsilons") + "[" + std::to_string(i) + "]"));
-        }
+        ro.get("epsilons", c.robustness.epsilons);
         ro.finish();
         c.robustness.validate();
     }

@@ -10,16 +10,6 @@ namespace droptort {
 
 namespace {
 
-std::vector<double> doubles(JsonObject& o, const char* key, std::vector<double> fallback) {
-    const nlohmann::json* v = o.raw(key);
-    if (!v) return fallback;
-    if (!v->is_array() || v->empty()) throw InputError(o.path_of(key), "must be a non-empty array of numbers");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < v->size(); ++i)
-        out.push_back(json_double((*v)[i], o.path_of(key) + "[" + std::to_string(i) + "]"));
-    return out;
-}
-
 void require(bool ok, const std::string& field, const std::string& range) {
     if (!ok) throw InputError(field, "must be " + range);
 }
@@ -34,7 +24,7 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
     std::string schema;
     if (o.get("schema", schema) && schema != kSweepSchema)
         throw InputError(o.path_of("schema"), std::string("must be \"") + kSweepSchema + "\"");
-    c.porosities = doubles(o, "porosities", c.porosities);
+    o.get("porosities", c.porosities);
     for (std::size_t i = 0; i < c.porosities.size(); ++i)
         require(porosity_ok(c.porosities[i]), o.path_of("porosities") + "[" + std::to_string(i) + "]", "in (0, 1)");
     o.get("media", c.media);
@@ -73,9 +63,9 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
         fo.get("porosity", c.sensitivity.porosity);
         fo.get("media", c.sensitivity.media);
         fo.get("droplets", c.sensitivity.droplets);
-        c.sensitivity.dt = doubles(fo, "dt", c.sensitivity.dt);
+        fo.get("dt", c.sensitivity.dt);
         std::vector<double> iv(c.sensitivity.path_sample_interval.begin(), c.sensitivity.path_sample_interval.end());
-        iv = doubles(fo, "path_sample_interval", iv);
+        fo.get("path_sample_interval", iv);
         c.sensitivity.path_sample_interval.clear();
         for (double v : iv) {
             require(v >= 1 && v <= 1e6 && v == std::floor(v), fo.path_of("path_sample_interval"), "integers in [1, 1000000]");
