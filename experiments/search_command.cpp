@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "core/input_error.hpp"
@@ -194,12 +195,13 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         std::FILE* tr = std::fopen(trace_partial.c_str(), "wb");
         if (!tr) throw std::runtime_error("cannot write '" + trace_partial.string() + "'");
         std::fputs(trace_header().c_str(), tr);
-        ev.set_sink([&](const EvalRecord& r) {
-            write_trace_row(tr, r);
-            if (!r.replayed) {
-                std::fputs((record_to_json(r).dump() + "\n").c_str(), ck);
-                std::fflush(ck);  // a killed run loses at most the line being written
-            }
+        ev.set_sink([&](const EvalRecord& r) { write_trace_row(tr, r); });
+        std::mutex ck_mutex;
+        ev.set_checkpoint([&](const EvalRecord& r) {
+            const std::string line = record_to_json(r).dump() + "\n";
+            std::lock_guard<std::mutex> lock(ck_mutex);
+            std::fputs(line.c_str(), ck);
+            std::fflush(ck);  // a killed run loses at most the line being written
         });
 
         g_interrupted = false;

@@ -50,6 +50,7 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     for (const EvalRecord& r : child_replay_)
         if (r.stream == stream) mine.push_back(r);
     c.set_replay(std::move(mine));
+    c.checkpoint_ = checkpoint_;
     return c;
 }
 
@@ -96,7 +97,8 @@ void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::
     r.best = best_ ? best_->e.value : NAN;
     r.replayed = replayed;
     r.e = e;
-    if (stream_ > 0) buffered_.push_back(std::move(r));  // a child reports through absorb()
+    if (checkpoint_ && !replayed) checkpoint_(r);
+    if (stream_ > 0) buffered_.push_back(std::move(r));  // a child's trace goes through absorb()
     else if (sink_) sink_(r);
 }
 

@@ -48,7 +48,12 @@ public:
     const std::optional<Improvement>& best() const { return best_; }
     const std::vector<Improvement>& improvements() const { return improvements_; }
 
+    // The trace: every evaluation in search order (a child's when it is absorbed).
     void set_sink(Sink sink) { sink_ = std::move(sink); }
+    // The checkpoint: every new (not replayed) evaluation as soon as it is made, from any
+    // thread (multi-start runs call it concurrently; their records carry stream and local
+    // number, which is all a replay needs). Children inherit it.
+    void set_checkpoint(Sink sink) { checkpoint_ = std::move(sink); }
     // Records of an earlier run of the same search: served in place of simulations, each
     // checked against the candidate's hash. Records of other streams go to children.
     void set_replay(std::vector<EvalRecord> records);
@@ -74,6 +79,7 @@ private:
     std::optional<Improvement> best_;
     std::vector<Improvement> improvements_;
     Sink sink_;
+    Sink checkpoint_;
     std::vector<EvalRecord> replay_;        // this stream's records, in local order
     std::size_t replay_pos_ = 0;
     std::vector<EvalRecord> child_replay_;  // other streams' records

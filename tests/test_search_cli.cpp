@@ -111,6 +111,21 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
     }
 }
 
+TEST_F(SearchCli, KilledMultiStartNloptResumesToTheSameResult) {
+    // Multi-start runs checkpoint each evaluation as it happens, from their own threads.
+    write("ms.json", R"({"optimizer": "nlopt:LN_SBPLX", "optimizer_settings": {"starts": 2},
+                         "objective": {"kind": "single"}, "budget": {"evaluations": 400}})");
+    ASSERT_EQ(run(search("full", "--config " + path("ms.json"))).code, 0);
+    const std::string ckpt = path("k/checkpoint.jsonl");
+    const CliRun killed =
+        run_and_signal_when(search("k", "--config " + path("ms.json")), [&] { return lines_in(ckpt) >= 150; }, SIGKILL);
+    ASSERT_EQ(killed.code, 128 + SIGKILL);
+    ASSERT_FALSE(fs::exists(path("k/best.json")));
+    ASSERT_EQ(run("search --quiet --out " + path("k") + " --resume").code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(best("k")["value"], best("full")["value"]);
+    EXPECT_EQ(trace("k"), trace("full"));
+}
+
 TEST_F(SearchCli, BadConfigsExit2NamingTheField) {
     write("unknown.json", R"({"optimizer": "local-search", "colour": 1})");
     write("setting.json", R"({"optimizer": "local-search", "optimizer_settings": {"step": -1}})");
