@@ -10,6 +10,7 @@
 #include "core/droplet.hpp"
 #include "core/forces.hpp"
 #include "core/integrator.hpp"
+#include "core/traversal.hpp"
 
 namespace droptort {
 
@@ -21,36 +22,6 @@ const char* to_string(Status s) {
     }
     return "failed";
 }
-
-namespace {
-
-// Length of the part of segment a -> b with 0 <= y <= H.
-double clipped_length(double ax, double ay, double bx, double by, double H) {
-    const double dx = bx - ax, dy = by - ay;
-    const double len = std::sqrt(dx * dx + dy * dy);
-    const bool a_in = ay >= 0.0 && ay <= H, b_in = by >= 0.0 && by <= H;
-    if (a_in && b_in) return len;
-    if (dy == 0.0) return 0.0;
-    // Parameter range of the segment inside the band.
-    double t0 = (0.0 - ay) / dy, t1 = (H - ay) / dy;
-    if (t0 > t1) std::swap(t0, t1);
-    t0 = std::max(t0, 0.0);
-    t1 = std::min(t1, 1.0);
-    return t1 > t0 ? len * (t1 - t0) : 0.0;
-}
-
-void centre_of_mass(const Droplet& d, double& cx, double& cy) {
-    double sx = 0.0, sy = 0.0;
-    const int n = d.n();
-    for (int i = 0; i < n; ++i) {
-        sx += d.x[i];
-        sy += d.y[i];
-    }
-    cx = sx / n;
-    cy = sy / n;
-}
-
-}  // namespace
 
 double start_height(const Medium& m, const SimParams& p) {
     return m.domain.height + m.max_radius() + 1.6 * p.R0;
@@ -91,7 +62,7 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
     if (opt.record_path) res.path.push_back({0.0, cx, cy});
     double path = 0.0;
     long s = 0;
-    res.status = Status::stuck;
+    Stop stop = Stop::running;
     for (;;) {
         const ForceReport rep = verlet_step(p, &grid, opt.broadphase, d, touched.data());
         ++s;
@@ -99,13 +70,11 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
         res.pressure_clamps += rep.clamped ? 1 : 0;
         centre_of_mass(d, cx, cy);
         if (!std::isfinite(rep.area) || !std::isfinite(cx) || !std::isfinite(cy)) {
-            res.status = Status::failed;
-            res.reason = "non-finite state at step " + std::to_string(s);
+            stop = Stop::non_finite;
             break;
         }
         if (rep.area > blowup) {
-            res.status = Status::failed;
-            res.reason = "blow-up: enclosed area above blowup_area * pi R0^2 at step " + std::to_string(s);
+            stop = Stop::blow_up;
             break;
         }
         if (cy >= 0.0 && cy <= H) {
@@ -122,30 +91,22 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
             if (opt.record_path) res.path.push_back({t, cx, cy});
         }
         if (exited) {
-            res.status = Status::exited;
+            stop = Stop::exited;
             break;
         }
         if (cy < ref_y - p.stuck_drop) {
             ref_y = cy;
             ref_t = t;
         } else if (t - ref_t > p.stuck_window) {
-            res.reason = "no progress: centre did not descend " + std::to_string(p.stuck_drop) +
-                         " within " + std::to_string(p.stuck_window) + " time units";
+            stop = Stop::no_progress;
             break;
         }
         if (s >= max_steps) {
-            res.reason = "time cap max_time reached";
+            stop = Stop::time_cap;
             break;
         }
     }
-    res.steps = s;
-    res.sim_time = static_cast<double>(s) * p.dt;
-    res.path_length = path;
-    res.tortuosity = res.status == Status::failed ? NAN : path / H;
-    res.area_min = std::isfinite(area_min) ? area_min : 0.0;
-    res.area_max = std::isfinite(area_max) ? area_max : 0.0;
-    for (std::size_t g = 0; g < m.grains.size(); ++g)
-        if (touched[g]) res.touched_grains.push_back(static_cast<int>(g));
+    finish_result(res, stop, s, path, area_min, area_max, touched.data(), m.grains.size(), p, H);
     if (opt.record_path) {
         res.ring_x = d.x;
         res.ring_y = d.y;
