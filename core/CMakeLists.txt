@@ -1,6 +1,23 @@
 add_library(droptort_core STATIC
-  collisions.cpp constraints.cpp droplet.cpp forces.cpp grain_grid.cpp integrator.cpp json_io.cpp
-  json_object.cpp media_generators.cpp medium.cpp sim_params.cpp simulation.cpp traversal.cpp
-  union_area.cpp)
+  batch_simulation.cpp collisions.cpp constraints.cpp droplet.cpp droplet_batch.cpp forces.cpp
+  grain_grid.cpp integrator.cpp json_io.cpp json_object.cpp media_generators.cpp medium.cpp
+  sim_params.cpp simd_isa.cpp simulation.cpp traversal.cpp union_area.cpp
+  batch_kernel_sse2.cpp batch_kernel_avx2.cpp batch_kernel_avx512.cpp)
 target_include_directories(droptort_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(droptort_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json)
+
+# The batch kernel, once per instruction set, chosen at run time (core/simd_isa.cpp), so the
+# portable release build runs AVX-512 where the CPU has it. -fopenmp-simd enables the lane
+# loops' '#pragma omp simd' without the OpenMP runtime. No flag here changes a result:
+# -ffp-contract=off stays in force (-mavx512f alone would allow FMA instructions, but only
+# contraction emits them), and vector + - * / sqrt round exactly as scalar ones.
+# -fno-trapping-math: the kernel never reads floating-point exception flags, and without this
+# GCC will not if-convert the lane loops whose selects it has sunk into branches (it treats
+# every FP operation as possibly trapping). It changes no value: rounding, NaN and signed-zero
+# semantics stay IEEE (that is -ffinite-math-only, -fno-signed-zeros, -fassociative-math,
+# none of which is used), and tests/test_batch_kernel.cpp checks every instruction set's bits.
+set(batch_kernel_flags -fopenmp-simd -fno-trapping-math)
+set_source_files_properties(batch_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags}")
+set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags};-mavx2")
+set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  "${batch_kernel_flags};-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mprefer-vector-width=512")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/batch_simulation.hpp"
 #include "core/droplet.hpp"
 #include "core/forces.hpp"
 #include "core/integrator.hpp"
@@ -114,12 +115,11 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
     return res;
 }
 
-std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
-                                             std::span<const double> x0s, const SimOptions& opt) {
-    p.validate();
-    const GrainGrid grid = build_grain_grid(m);
-    SimOptions o = opt;
-    if (o.measure_area_ratio && o.reference_area == 0.0) o.reference_area = equilibrium_area(p);
+namespace {
+
+// The scalar kernel for every start in parallel: the path for recordings.
+std::vector<DropletResult> simulate_each(const Medium& m, const GrainGrid& grid, const SimParams& p,
+                                         std::span<const double> x0s, const SimOptions& o) {
     std::vector<DropletResult> out(x0s.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x0s.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -127,6 +127,20 @@ std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p
                               out[i] = simulate_droplet(m, grid, p, x0s[i], o);
                       });
     return out;
+}
+
+}  // namespace
+
+std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
+                                             std::span<const double> x0s, const SimOptions& opt) {
+    p.validate();
+    validate_batch_options(opt);
+    const GrainGrid grid = build_grain_grid(m);
+    SimOptions o = opt;
+    if (o.measure_area_ratio && o.reference_area == 0.0) o.reference_area = equilibrium_area(p);
+    // Recordings grow per step; they stay on the scalar reference path.
+    if (o.record_path || o.record_area_every > 0) return simulate_each(m, grid, p, x0s, o);
+    return simulate_droplets_batch(m, grid, p, x0s, o);
 }
 
 }  // namespace droptort

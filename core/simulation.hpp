@@ -9,6 +9,7 @@
 #include "core/grain_grid.hpp"
 #include "core/medium.hpp"
 #include "core/sim_params.hpp"
+#include "core/simd_isa.hpp"
 
 namespace droptort {
 
@@ -19,6 +20,11 @@ struct SimOptions {
     double reference_area = 0.0;  // S0 if already known (0: compute when needed)
     Broadphase broadphase = Broadphase::grid;
     double start_y = 0.0;         // 0: the default start height, start_height()
+    // simulate_droplets runs the batch kernel (core/batch_simulation.cpp): this many droplets
+    // side by side in SIMD lanes, 8, 16 or 32 (0: default_lanes(simd)). Results do not depend
+    // on either setting: every lane computes the scalar kernel's bits.
+    int lanes = 0;
+    SimdIsa simd = SimdIsa::automatic;  // the batch kernel's instruction set (tests force others)
 };
 
 // Default start: centre at H + r_max + 1.6 R0, above every grain (DESIGN §3).
@@ -33,7 +39,10 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
                                const SimOptions& opt = {});
 
 // Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
-// depends only on its own start: the same bits for any thread count.
+// depends only on its own start and equals simulate_droplet's bit for bit, for any thread
+// count, lane width or instruction set. Runs the batch kernel; with recordings (record_path,
+// record_area_every) every droplet runs simulate_droplet instead. Throws InputError for bad
+// parameters, lanes not in {0, 8, 16, 32} or a simd the CPU does not support.
 std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
                                              std::span<const double> x0s,
                                              const SimOptions& opt = {});

@@ -1,0 +1,82 @@
+#pragma once
+// The interface between the batch driver (core/batch_simulation.cpp) and the batch kernel
+// (core/batch_kernel.inl), which is compiled once per instruction set
+// (core/batch_kernel_{sse2,avx2,avx512}.cpp) and chosen at run time.
+//
+// Only plain structs of numbers and raw pointers cross this boundary, on purpose: the kernel
+// translation units are compiled with -mavx2 / -mavx512f, and any inline function they shared
+// with the rest of the program (a std::vector member, an inline header function) could be
+// emitted there with those instructions and picked by the linker for every caller. The kernel
+// therefore includes nothing but this header and <cmath>.
+#include <cstdint>
+
+namespace droptort {
+
+// Everything constant during one simulate_droplets call: parameters in the exact form the
+// scalar kernel uses them, and the broadphase as structure-of-arrays copies of the grid.
+struct BatchConstants {
+    int np = 0;               // points per ring
+    int passes = 0;           // constraint passes
+    double np_d = 0.0;        // np as a double: the centre of mass divides by it
+    double dt = 0.0;
+    double h = 0.0;           // 0.5 dt / point_mass, the half kick
+    double inv_dt = 0.0;      // 1 / dt, the constraint's velocity correction
+    double gx = 0.0, gy = 0.0;  // point_mass * gravity
+    double ks = 0.0, kd = 0.0, nRT = 0.0;
+    double floor_area = 0.0;  // area_clamp pi R0^2
+    double k_pen = 0.0;
+    double H = 0.0;           // medium height
+    double blowup = 0.0;      // blowup_area pi R0^2
+    double stuck_drop = 0.0, stuck_window = 0.0;
+    double max_steps = 0.0;        // lround(max_time / dt), exact as a double
+    double sample_interval = 1.0;  // path_sample_interval
+
+    // Broadphase. use_grid: a point's candidates are its cell's list (GrainGrid::begin);
+    // otherwise every entry (Broadphase::brute_force).
+    bool use_grid = true;
+    bool periodic = true;
+    double W = 1.0, inv_w = 1.0;
+    double y_lo = 0.0, y_hi = 0.0, inv_cell_w = 0.0, inv_cell_h = 0.0;
+    int nx = 0, ny = 0;
+    const int* cell_start = nullptr;  // nx*ny + 1 offsets (grid) or null (brute force)
+    int n_entries = 0;                // grid entries, or every entry for brute force
+    const double* ex = nullptr;       // entry centre, radius, radius squared, grain index
+    const double* ey = nullptr;
+    const double* er = nullptr;
+    const double* er2 = nullptr;
+    const int* eg = nullptr;
+};
+
+// The state of a block of 'lanes' droplets. Point arrays are indexed [point * lanes + lane]
+// (lane-minor, so a loop over lanes is contiguous); per-lane arrays [lane]. Every array is
+// 64-byte aligned and lanes is a multiple of 8.
+struct BatchLanes {
+    int lanes = 0;
+    double *x, *y, *vx, *vy, *fx, *fy, *px, *py;  // as Droplet
+    double *d0, *half_lmax, *lmax2;               // per lane too: d0 depends on the start's bits
+    // Measurements, as simulate_droplet's locals: last path sample, stuck reference, area
+    // range inside the medium, path length, steps (as a double), steps since the last
+    // path sample, pressure clamps (as a double).
+    double *sx, *sy, *ref_y, *ref_t, *area_min, *area_max, *path, *steps, *since_sample, *clamps;
+    double* live;  // 1: the lane carries a droplet; 0: idle filler whose results are ignored
+    double* stop;  // out: the Stop code of a live lane's droplet, 0 while it runs
+    std::uint8_t* touched;     // touched[touched_row[lane] + grain] = 1 for every grain hit
+    const int* touched_row;
+    double* scratch;  // kBatchScratchDoubles * lanes doubles for the kernel
+    int* iscratch;    // kBatchScratchInts * lanes ints for the kernel
+};
+
+inline constexpr int kBatchScratchDoubles = 8;
+inline constexpr int kBatchScratchInts = 4;
+
+// Advances every lane by whole steps until at least one live lane's droplet stops (its code
+// in stop[lane]); returns the number of steps taken. Needs at least one live lane.
+using BatchKernel = long (*)(const BatchConstants&, const BatchLanes&);
+
+// The kernel for 8, 16 or 32 lanes compiled for each instruction set (null for other widths).
+// Call one only if simd_isa_supported() says the CPU has its instruction set.
+BatchKernel batch_kernel_sse2(int lanes);
+BatchKernel batch_kernel_avx2(int lanes);
+BatchKernel batch_kernel_avx512(int lanes);
+
+}  // namespace droptort

@@ -1,0 +1,244 @@
+#include "core/batch_simulation.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "core/droplet_batch.hpp"
+#include "core/forces.hpp"
+#include "core/input_error.hpp"
+#include "core/traversal.hpp"
+
+namespace droptort {
+namespace {
+
+// Blocks of this many starts per lane: each block refills its lanes with its next start, so
+// lanes stay busy until a block's last droplets; the block count depends only on the number
+// of starts and the lane width, never on the threads.
+constexpr std::size_t kStartsPerLane = 4;
+
+// The grid's candidate lists as structure of arrays, for the kernel's per-lane loads.
+struct EntryArrays {
+    std::vector<double> x, y, r, r2;
+    std::vector<int> grain;
+    explicit EntryArrays(const std::vector<GridEntry>& e) {
+        for (const GridEntry& g : e) {
+            x.push_back(g.x);
+            y.push_back(g.y);
+            r.push_back(g.r);
+            r2.push_back(g.r2);
+            grain.push_back(g.grain);
+        }
+    }
+};
+
+// The narrowest of 8, 16, 32 that holds n droplets, at most 'widest'.
+int lanes_for(std::size_t n, int widest) {
+    for (int w : {8, 16, 32})
+        if (w >= widest || n <= static_cast<std::size_t>(w)) return std::min(w, widest);
+    return widest;
+}
+
+struct Context {
+    Context(const SimParams& params, const SimOptions& options) : p(params), opt(options) {}
+    const SimParams& p;
+    const SimOptions& opt;
+    double H = 1.0, y0 = 0.0;
+    std::size_t grains = 0;
+    BatchConstants c;
+    BatchKernel kernel8 = nullptr, kernel16 = nullptr, kernel32 = nullptr;
+    BatchKernel kernel(int lanes) const {
+        return lanes == 8 ? kernel8 : lanes == 16 ? kernel16 : kernel32;
+    }
+};
+
+// One block of starts, results to out[k] for x0s[k]. Lanes take the block's starts in order
+// as earlier droplets stop; when none are left and at most half the lanes are live, the live
+// ones move to a narrower block. A droplet's bits do not depend on its lane or neighbours.
+void run_block(const Context& ctx, std::span<const double> x0s, DropletResult* out, int widest) {
+    const SimParams& p = ctx.p;
+    const std::size_t n = x0s.size(), stride = ctx.grains + 1;
+    int L = lanes_for(n, widest);
+    DropletBatch batch(p.np, L);
+    // touched rows: one per lane of the first (widest) block, plus one for idle lanes
+    const int idle_row = L;
+    std::vector<std::uint8_t> touched((static_cast<std::size_t>(L) + 1) * stride, 0);
+    std::vector<int> row(static_cast<std::size_t>(L)), row_offset(static_cast<std::size_t>(L));
+    std::vector<std::size_t> start(static_cast<std::size_t>(L), 0);
+    std::vector<int> stopped;
+    std::size_t next = 0;
+    int live = 0;
+
+    auto load = [&](int lane, int r) {
+        const std::size_t k = next++;
+        Droplet d = make_droplet(p, x0s[k], ctx.y0);
+        compute_forces(p, d);
+        double cx, cy;
+        centre_of_mass(d, cx, cy);
+        batch.load(lane, d, cx, cy);
+        start[lane] = k;
+        row[lane] = r;
+        std::memset(touched.data() + static_cast<std::size_t>(r) * stride, 0, stride);
+    };
+    auto idle = [&](DropletBatch& b, int lane, int copy_of) {
+        // An idle lane computes a copy of a live droplet (finite, ordinary numbers) and its
+        // results are ignored; it writes its touched grains to the idle row.
+        b.copy_lane(lane, b, copy_of);
+        b.set_live(lane, false);
+        row[lane] = idle_row;
+    };
+    for (int lane = 0; lane < L; ++lane) {
+        if (next < n) {
+            load(lane, lane);
+            ++live;
+        } else {
+            idle(batch, lane, 0);
+        }
+    }
+    while (live > 0) {
+        BatchLanes& v = batch.lanes_view();
+        for (int lane = 0; lane < L; ++lane) row_offset[lane] = row[lane] * static_cast<int>(stride);
+        v.touched = touched.data();
+        v.touched_row = row_offset.data();
+        ctx.kernel(L)(ctx.c, v);
+        int some_live = -1;
+        stopped.clear();
+        for (int lane = 0; lane < L; ++lane) {
+            if (!batch.live(lane)) continue;
+            if (batch.stop(lane) == 0) {
+                some_live = lane;
+                continue;
+            }
+            DropletResult& res = out[start[lane]];
+            res = DropletResult{};
+            res.x0 = x0s[start[lane]];
+            res.reference_area = ctx.opt.reference_area;
+            res.pressure_clamps = batch.clamps(lane);
+            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane), batch.path(lane),
+                          batch.area_min(lane), batch.area_max(lane),
+                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains, p,
+                          ctx.H);
+            if (next < n) {
+                load(lane, row[lane]);
+                some_live = lane;
+            } else {
+                stopped.push_back(lane);
+                --live;
+            }
+        }
+        if (live == 0) break;
+        for (int lane : stopped) idle(batch, lane, some_live);
+        if (next == n && L > 8 && live <= L / 2) {
+            // Compact the live droplets into the narrowest block that holds them.
+            const int narrow = lanes_for(static_cast<std::size_t>(live), L);
+            DropletBatch nb(p.np, narrow);
+            std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row);
+            std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
+            int k = 0;
+            for (int lane = 0; lane < L; ++lane) {
+                if (!batch.live(lane)) continue;
+                nb.copy_lane(k, batch, lane);
+                nrow[k] = row[lane];
+                nstart[k] = start[lane];
+                ++k;
+            }
+            for (int lane = k; lane < narrow; ++lane) {
+                nb.copy_lane(lane, nb, 0);
+                nb.set_live(lane, false);
+            }
+            batch = std::move(nb);
+            row = std::move(nrow);
+            start = std::move(nstart);
+            row_offset.resize(static_cast<std::size_t>(narrow));
+            L = narrow;
+        }
+    }
+}
+
+}  // namespace
+
+void validate_batch_options(const SimOptions& opt) {
+    if (opt.lanes != 0 && opt.lanes != 8 && opt.lanes != 16 && opt.lanes != 32)
+        throw InputError("lanes", "must be 0 (automatic), 8, 16 or 32 (got " +
+                                      std::to_string(opt.lanes) + ")");
+    if (!simd_isa_supported(opt.simd))
+        throw InputError("simd", std::string("this CPU does not support ") + to_string(opt.simd));
+}
+
+std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainGrid& grid,
+                                                   const SimParams& p, std::span<const double> x0s,
+                                                   const SimOptions& opt) {
+    validate_batch_options(opt);
+    const SimdIsa isa = opt.simd == SimdIsa::automatic ? best_simd_isa() : opt.simd;
+    const int widest = opt.lanes != 0 ? opt.lanes : default_lanes(isa);
+
+    Context ctx(p, opt);
+    ctx.H = m.domain.height;
+    ctx.y0 = opt.start_y != 0.0 ? opt.start_y : start_height(m, p);
+    ctx.grains = m.grains.size();
+    BatchKernel (*table)(int) = isa == SimdIsa::avx512 ? batch_kernel_avx512
+                                : isa == SimdIsa::avx2 ? batch_kernel_avx2
+                                                       : batch_kernel_sse2;
+    ctx.kernel8 = table(8);
+    ctx.kernel16 = table(16);
+    ctx.kernel32 = table(32);
+
+    // The parameters in the exact form the scalar kernel computes them.
+    BatchConstants& c = ctx.c;
+    c.np = p.np;
+    c.passes = p.constraint_passes;
+    c.np_d = static_cast<double>(p.np);
+    c.dt = p.dt;
+    c.h = 0.5 * p.dt / p.point_mass;
+    c.inv_dt = 1.0 / p.dt;
+    c.gx = p.point_mass * p.gravity_x;
+    c.gy = p.point_mass * p.gravity_y;
+    c.ks = p.ks;
+    c.kd = p.kd;
+    c.nRT = p.nRT;
+    c.floor_area = p.area_clamp * std::numbers::pi * p.R0 * p.R0;
+    c.k_pen = p.k_pen;
+    c.H = m.domain.height;
+    c.blowup = p.blowup_area * std::numbers::pi * p.R0 * p.R0;
+    c.stuck_drop = p.stuck_drop;
+    c.stuck_window = p.stuck_window;
+    c.max_steps = static_cast<double>(std::lround(p.max_time / p.dt));
+    c.sample_interval = static_cast<double>(p.path_sample_interval);
+    c.use_grid = opt.broadphase == Broadphase::grid;
+    c.periodic = grid.periodic;
+    c.W = grid.width;
+    c.inv_w = 1.0 / grid.width;
+    c.y_lo = grid.y_lo;
+    c.y_hi = grid.y_hi;
+    c.inv_cell_w = grid.inv_cell_w;
+    c.inv_cell_h = grid.inv_cell_h;
+    c.nx = grid.nx;
+    c.ny = grid.ny;
+    c.cell_start = grid.cell_start.data();
+    const EntryArrays entries(c.use_grid ? grid.entries : grid.all);
+    c.n_entries = static_cast<int>(entries.x.size());
+    c.ex = entries.x.data();
+    c.ey = entries.y.data();
+    c.er = entries.r.data();
+    c.er2 = entries.r2.data();
+    c.eg = entries.grain.data();
+
+    std::vector<DropletResult> out(x0s.size());
+    const std::size_t n = x0s.size();
+    const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(widest);
+    const std::size_t blocks = (n + per_block - 1) / per_block;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t b = r.begin(); b != r.end(); ++b) {
+                              const std::size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
+                              run_block(ctx, x0s.subspan(lo, hi - lo), out.data() + lo, widest);
+                          }
+                      });
+    return out;
+}
+
+}  // namespace droptort

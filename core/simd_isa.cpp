@@ -1,0 +1,43 @@
+#include "core/simd_isa.hpp"
+
+namespace droptort {
+
+const char* to_string(SimdIsa isa) {
+    switch (isa) {
+        case SimdIsa::automatic: return "automatic";
+        case SimdIsa::sse2: return "sse2";
+        case SimdIsa::avx2: return "avx2";
+        case SimdIsa::avx512: return "avx512";
+    }
+    return "automatic";
+}
+
+bool simd_isa_supported(SimdIsa isa) {
+    // GCC's cpu detection also checks that the OS saves the vector registers (XGETBV).
+    __builtin_cpu_init();
+    switch (isa) {
+        case SimdIsa::automatic:
+        case SimdIsa::sse2: return true;
+        case SimdIsa::avx2: return __builtin_cpu_supports("avx2");
+        case SimdIsa::avx512:
+            return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                   __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+    }
+    return false;
+}
+
+SimdIsa best_simd_isa() {
+    if (simd_isa_supported(SimdIsa::avx512)) return SimdIsa::avx512;
+    if (simd_isa_supported(SimdIsa::avx2)) return SimdIsa::avx2;
+    return SimdIsa::sse2;
+}
+
+int default_lanes(SimdIsa isa) {
+    switch (isa == SimdIsa::automatic ? best_simd_isa() : isa) {
+        case SimdIsa::avx512: return 32;
+        case SimdIsa::avx2: return 16;
+        default: return 8;
+    }
+}
+
+}  // namespace droptort

@@ -1,0 +1,19 @@
+#pragma once
+// The instruction sets the batch kernel is compiled for, and which of them this CPU runs.
+namespace droptort {
+
+enum class SimdIsa {
+    automatic,  // the best one the CPU supports
+    sse2,       // the x86-64 baseline, every CPU
+    avx2,
+    avx512,     // AVX-512 F, DQ, VL and BW
+};
+
+const char* to_string(SimdIsa isa);
+bool simd_isa_supported(SimdIsa isa);  // automatic and sse2: always
+SimdIsa best_simd_isa();               // never automatic
+// The lane width the batch kernel uses by default with this instruction set (measured
+// fastest on one core, see README "Batch kernel").
+int default_lanes(SimdIsa isa);
+
+}  // namespace droptort

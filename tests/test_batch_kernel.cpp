@@ -1,0 +1,243 @@
+// The batch kernel behind simulate_droplets equals the scalar kernel (simulate_droplet) bit for
+// bit, for every per-droplet result field, in every scene (exits at very different times,
+// stuck droplets, blow-ups to NaN in some lanes only, side walls, brute force), for every lane
+// width and instruction set this CPU runs, and for 1 or 2 threads.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+
+#include "core/input_error.hpp"
+#include "core/simulation.hpp"
+#include "test_helpers.hpp"
+
+namespace droptort {
+namespace {
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// Every field of DropletResult that simulate_droplets fills, compared by bits.
+void expect_identical(const DropletResult& batch, const DropletResult& scalar, const std::string& where) {
+    SCOPED_TRACE(where);
+    EXPECT_EQ(batch.status, scalar.status);
+    EXPECT_EQ(batch.reason, scalar.reason);
+    EXPECT_EQ(bits(batch.x0), bits(scalar.x0));
+    EXPECT_EQ(batch.steps, scalar.steps);
+    EXPECT_EQ(bits(batch.sim_time), bits(scalar.sim_time));
+    EXPECT_EQ(bits(batch.path_length), bits(scalar.path_length));
+    EXPECT_EQ(bits(batch.tortuosity), bits(scalar.tortuosity));
+    EXPECT_EQ(batch.touched_grains, scalar.touched_grains);
+    EXPECT_EQ(batch.pressure_clamps, scalar.pressure_clamps);
+    EXPECT_EQ(bits(batch.area_min), bits(scalar.area_min));
+    EXPECT_EQ(bits(batch.area_max), bits(scalar.area_max));
+    EXPECT_EQ(bits(batch.reference_area), bits(scalar.reference_area));
+    EXPECT_TRUE(batch.path.empty());
+    EXPECT_TRUE(batch.area.empty());
+}
+
+struct Scene {
+    std::string name;
+    Medium medium;
+    SimParams params;
+    std::vector<double> starts;
+    SimOptions options;
+};
+
+std::vector<double> spread(int n, double lo, double hi) {
+    std::vector<double> x;
+    for (int i = 0; i < n; ++i) x.push_back(lo + (hi - lo) * i / (n - 1));
+    return x;
+}
+
+// Grains only over x in [0.1, 0.45]: droplets started there touch grains, the others fall free.
+Medium left_half(const Medium& m) {
+    Medium h = m;
+    h.grains.clear();
+    for (const Grain& g : m.grains)
+        if (g.x > 0.1 && g.x < 0.45) h.grains.push_back(g);
+    return h;
+}
+
+std::vector<Scene> scenes() {
+    std::vector<Scene> s;
+    {
+        // Exits at very different times: a closed floor of grains under the left part at
+        // y = 0.5 holds droplets (stuck, no progress) while the others cross the medium.
+        Medium m = test::random_medium(0.8, 11, 0.03);
+        for (int i = 0; i < 9; ++i) m.grains.push_back({0.03 + 0.04 * i, 0.5, 0.035});
+        s.push_back({"mixed exits and a floor", m, SimParams{}, spread(37, 0.01, 0.99), {}});
+    }
+    s.push_back({"porosity 0.7, r = 0.05", test::random_medium(0.7, 1), SimParams{}, spread(24, 0.02, 0.98), {}});
+    s.push_back({"porosity 0.6, r = 0.02", test::random_medium(0.6, 4, 0.02), SimParams{}, spread(20, 0.03, 0.97), {}});
+    {
+        SimParams p;
+        p.k_pen = 1e200;  // contact blows the ring up to infinities and NaN
+        s.push_back({"NaN blow-up in some lanes", left_half(test::random_medium(0.7, 1)), p, spread(20, 0.025, 0.975), {}});
+    }
+    {
+        SimParams p;
+        p.k_pen = 1e30;  // contact blows the area past blowup_area, finite
+        s.push_back({"area blow-up in some lanes", left_half(test::random_medium(0.7, 1)), p, spread(12, 0.025, 0.975), {}});
+    }
+    {
+        SimParams p;
+        p.max_time = 0.02;  // most droplets reach the time cap inside the medium
+        p.path_sample_interval = 7;
+        SimOptions o;
+        o.measure_area_ratio = true;
+        s.push_back({"time cap, sampled path, S0", test::random_medium(0.6, 2), p, spread(10, 0.05, 0.95), o});
+    }
+    {
+        Medium m = test::random_medium(0.7, 5);
+        m.domain.periodic_x = false;
+        for (Grain& g : m.grains) g.x = std::clamp(g.x, g.r, 1.0 - g.r);
+        s.push_back({"side walls", m, SimParams{}, spread(10, 0.0, 1.0), {}});
+    }
+    {
+        SimOptions o;
+        o.broadphase = Broadphase::brute_force;
+        s.push_back({"brute force", test::random_medium(0.65, 7), SimParams{}, spread(9, 0.1, 0.9), o});
+    }
+    {
+        SimParams p;
+        p.np = 13;  // an odd ring: lanes do not line up with points
+        p.nRT = 1e-6;
+        p.area_clamp = 0.5;  // crushed below the clamp: pressure_clamps counts
+        s.push_back({"np = 13, clamped pressure", test::random_medium(0.6, 2), p, spread(9, 0.1, 0.9), {}});
+    }
+    s.push_back({"no grains", Medium{}, SimParams{}, spread(9, 0.1, 0.9), {}});
+    return s;
+}
+
+std::vector<DropletResult> scalar_results(const Scene& sc) {
+    SimParams p = sc.params;
+    SimOptions o = sc.options;
+    if (o.measure_area_ratio) o.reference_area = equilibrium_area(p);
+    const GrainGrid grid = build_grain_grid(sc.medium);
+    std::vector<DropletResult> r;
+    for (double x0 : sc.starts) r.push_back(simulate_droplet(sc.medium, grid, p, x0, o));
+    return r;
+}
+
+std::vector<SimdIsa> supported_isas() {
+    std::vector<SimdIsa> v;
+    for (SimdIsa isa : {SimdIsa::sse2, SimdIsa::avx2, SimdIsa::avx512})
+        if (simd_isa_supported(isa)) v.push_back(isa);
+    return v;
+}
+
+TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
+    for (const Scene& sc : scenes()) {
+        const std::vector<DropletResult> ref = scalar_results(sc);
+        for (SimdIsa isa : supported_isas()) {
+            for (int lanes : {8, 16, 32}) {
+                SimOptions o = sc.options;
+                o.simd = isa;
+                o.lanes = lanes;
+                const auto got = simulate_droplets(sc.medium, sc.params, sc.starts, o);
+                ASSERT_EQ(got.size(), ref.size());
+                for (std::size_t i = 0; i < ref.size(); ++i)
+                    expect_identical(got[i], ref[i],
+                                     sc.name + ", " + to_string(isa) + ", " + std::to_string(lanes) +
+                                         " lanes, x0 = " + std::to_string(sc.starts[i]));
+            }
+        }
+    }
+}
+
+TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
+    // The comparison above is only as good as its scenes: check they reach every ending.
+    std::set<std::string> reasons;
+    long shortest = 1L << 40, longest = 0;
+    for (const Scene& sc : scenes()) {
+        for (const DropletResult& r : scalar_results(sc)) {
+            reasons.insert(r.reason.substr(0, r.reason.find(' ')));
+            if (sc.name == "mixed exits and a floor") {
+                shortest = std::min(shortest, r.steps);
+                longest = std::max(longest, r.steps);
+            }
+            if (sc.name == "np = 13, clamped pressure") {
+                EXPECT_GT(r.pressure_clamps, 0);
+            }
+        }
+    }
+    EXPECT_TRUE(reasons.count(""));            // exited
+    EXPECT_TRUE(reasons.count("non-finite"));  // NaN
+    EXPECT_TRUE(reasons.count("blow-up:"));
+    EXPECT_TRUE(reasons.count("no"));          // "no progress": stuck
+    EXPECT_TRUE(reasons.count("time"));        // "time cap"
+    EXPECT_GT(longest, 2 * shortest);
+    // Some lanes of the NaN scene fail and others exit, so a block mixes both.
+    int failed = 0, exited = 0;
+    for (const DropletResult& r : scalar_results(scenes()[3])) {
+        failed += r.status == Status::failed && r.reason.starts_with("non-finite");
+        exited += r.status == Status::exited;
+    }
+    EXPECT_GT(failed, 0);
+    EXPECT_GT(exited, 0);
+}
+
+TEST(BatchKernel, ThreadCountAndLaneWidthDoNotChangeAnyResult) {
+    // 300 starts: several blocks per call, lanes refilled many times, blocks compacted.
+    const Medium m = test::random_medium(0.7, 3, 0.03);
+    std::vector<double> x0 = spread(300, 0.001, 0.999);
+    std::vector<std::vector<DropletResult>> runs;
+    for (int threads : {1, 2}) {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+        for (int lanes : {8, 16, 32}) {
+            SimOptions o;
+            o.lanes = lanes;
+            runs.push_back(simulate_droplets(m, SimParams{}, x0, o));
+        }
+    }
+    for (std::size_t k = 1; k < runs.size(); ++k)
+        for (std::size_t i = 0; i < x0.size(); ++i)
+            expect_identical(runs[k][i], runs[0][i], "run " + std::to_string(k) + ", start " + std::to_string(i));
+    // and a sample of them against the scalar kernel
+    const GrainGrid grid = build_grain_grid(m);
+    for (std::size_t i = 0; i < x0.size(); i += 37)
+        expect_identical(runs[0][i], simulate_droplet(m, grid, SimParams{}, x0[i]), "scalar, start " + std::to_string(i));
+}
+
+TEST(BatchKernel, RecordingsTakeTheScalarPath) {
+    const Medium m = test::random_medium(0.7, 1);
+    SimOptions o;
+    o.record_path = true;
+    o.record_area_every = 10;
+    const std::vector<double> x0 = {0.3, 0.6};
+    const auto got = simulate_droplets(m, SimParams{}, x0, o);
+    const GrainGrid grid = build_grain_grid(m);
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+        const DropletResult ref = simulate_droplet(m, grid, SimParams{}, x0[i], o);
+        ASSERT_FALSE(got[i].path.empty());
+        EXPECT_EQ(got[i].path.size(), ref.path.size());
+        EXPECT_EQ(bits(got[i].path.back().x), bits(ref.path.back().x));
+        EXPECT_EQ(got[i].area.size(), ref.area.size());
+        EXPECT_EQ(got[i].ring_x, ref.ring_x);
+        EXPECT_EQ(bits(got[i].path_length), bits(ref.path_length));
+    }
+}
+
+TEST(BatchKernel, BadOptionsAreInputErrors) {
+    const Medium m = test::random_medium(0.7, 1);
+    const std::vector<double> x0 = {0.5};
+    SimOptions o;
+    o.lanes = 12;
+    EXPECT_THROW(simulate_droplets(m, SimParams{}, x0, o), InputError);
+    o.lanes = 0;
+    for (SimdIsa isa : {SimdIsa::avx2, SimdIsa::avx512}) {
+        if (simd_isa_supported(isa)) continue;
+        o.simd = isa;
+        EXPECT_THROW(simulate_droplets(m, SimParams{}, x0, o), InputError);
+    }
+    EXPECT_TRUE(simulate_droplets(m, SimParams{}, std::vector<double>{}, SimOptions{}).empty());
+}
+
+}  // namespace
+}  // namespace droptort
