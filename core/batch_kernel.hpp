@@ -45,6 +45,17 @@ struct BatchConstants {
     const double* er = nullptr;
     const double* er2 = nullptr;
     const int* eg = nullptr;
+
+    // Contact prefilter (grid mode only; see collisions() in core/batch_kernel.inl): a grid of
+    // fnx x fny cells over [0, fnx/f_inv_w) x [y_lo, ...), each listing (centre, radius
+    // squared) of every grain image whose disc, widened by a margin far above rounding, reaches
+    // the cell. fnx = 0 only for an empty grid (nx = 0).
+    int fnx = 0, fny = 0;
+    double f_inv_w = 0.0, f_inv_h = 0.0;
+    const std::int64_t* f_list = nullptr;  // per cell: first entry | count << 32 (one load)
+    const double* f_x = nullptr;
+    const double* f_y = nullptr;
+    const double* f_r2 = nullptr;
 };
 
 // The state of a block of 'lanes' droplets. Point arrays are indexed [point * lanes + lane]

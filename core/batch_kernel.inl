@@ -18,16 +18,11 @@
 // - a scalar branch becomes "compute both, select": `over ? ax1 : ax` keeps the old value
 //   bit for bit where the scalar code skipped the update (adding zero instead would turn
 //   -0.0 into +0.0 and is not the same for NaN);
-// - collisions per point and lane in candidate order, as resolve_point.
+// - collisions per point and lane in candidate order, by resolve_point's own scalar code.
 // Conditions combine with & and | rather than && and ||: the same truth values without the
 // short-circuit branches that would keep GCC from vectorizing a loop.
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
 // zero, a division by zero) are never selected.
-
-template <int L>
-struct Lanes {
-    static_assert(L % 8 == 0, "lane counts are multiples of 8 (64-byte rows)");
-};
 
 // GrainGrid::begin's cell coordinate: static_cast<int>(q) clamped to [0, n). The scalar code
 // converts out-of-range values too (x86 gives INT_MIN, clamped to 0); here the conversion only
@@ -101,26 +96,68 @@ void constraints(const BatchConstants& c, const BatchLanes& b) {
     }
 }
 
-// Collisions (collisions.cpp): per point, every lane's candidates in list order. The
-// containment test runs for all lanes at once; the projection only when some lane is inside.
+// resolve_point (collisions.cpp) for one lane's point, scalar: the candidates [e, end) in
+// list order, each tested at the position the previous ones left.
+inline void resolve_lane(const BatchConstants& c, int e, int end, double k_pen, double& x,
+                         double& y, double& xw, double& vx, double& vy, double& px, double& py,
+                         std::uint8_t* touched) {
+    for (; e != end; ++e) {
+        const double dx = xw - c.ex[e], dy = y - c.ey[e];
+        const double d2 = dx * dx + dy * dy;
+        if (!(d2 < c.er2[e])) continue;
+        const double dist = std::sqrt(d2);
+        double nx = 0.0, ny = 1.0;  // a point exactly at the centre leaves upwards
+        if (dist > 0.0) {
+            nx = dx / dist;
+            ny = dy / dist;
+        }
+        const double depth = c.er[e] - dist;
+        px += k_pen * depth * nx;
+        py += k_pen * depth * ny;
+        x += depth * nx;
+        xw += depth * nx;
+        y += depth * ny;
+        const double vn = vx * nx + vy * ny;
+        if (vn < 0.0) {
+            vx -= 2.0 * vn * nx;
+            vy -= 2.0 * vn * ny;
+        }
+        touched[c.eg[e]] = 1;
+    }
+}
+
+// Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
+// (nothing moves it between tests), so it needs no further work; only the lanes whose point
+// starts inside some grain resolve their GrainGrid candidates in list order, scalar, exactly
+// as resolve_point. Which lanes those are is decided for all lanes at once. In grid mode the
+// test runs against the prefilter's fine cell (a few entries, often none) instead of the
+// GrainGrid list: any entry the point is inside reaches the point's fine cell, so the fine list
+// contains it, and a lane the prefilter flags without a real contact just resolves nothing.
+// Contacts are a minority of point-steps, and a contact touches few lanes at a time.
 template <int L>
 void collisions(const BatchConstants& c, const BatchLanes& b) {
     const int n = c.np;
     const bool periodic = c.periodic, use_grid = c.use_grid;
     const double W = c.W, inv_w = c.inv_w, k_pen = c.k_pen;
-    const double y_lo = c.y_lo, y_hi = c.y_hi, inv_cell_w = c.inv_cell_w, inv_cell_h = c.inv_cell_h;
-    const int gnx = c.nx, gny = c.ny, n_entries = c.n_entries;
-    const int* __restrict cell_start = c.cell_start;
+    const double y_lo = c.y_lo, y_hi = c.y_hi;
+    const int n_entries = c.n_entries;
+    const int fnx = c.fnx, fny = c.fny;
+    const double f_inv_w = c.f_inv_w, f_inv_h = c.f_inv_h;
+    const double fnx_d = fnx, fny_d = fny;
+    const std::int64_t* __restrict f_list = c.f_list;
+    const int gnx = c.nx, gny = c.ny;
+    const double inv_cell_w = c.inv_cell_w, inv_cell_h = c.inv_cell_h;
+    const double* __restrict f_x = c.f_x;
+    const double* __restrict f_y = c.f_y;
+    const double* __restrict f_r2 = c.f_r2;
     const double* __restrict ex = c.ex;
     const double* __restrict ey = c.ey;
-    const double* __restrict er = c.er;
     const double* __restrict er2 = c.er2;
-    const int* __restrict eg = c.eg;
     double* __restrict xw = b.scratch;  // x in the [0, W) frame
     int* __restrict first = b.iscratch;
     int* __restrict count = b.iscratch + L;
-    int* __restrict entry = b.iscratch + 2 * L;
-    int* __restrict hit = b.iscratch + 3 * L;
+    int* __restrict inside = b.iscratch + 2 * L;
+    int* __restrict coarse = b.iscratch + 3 * L;  // GrainGrid cell
     std::uint8_t* __restrict touched = b.touched;
     const int* __restrict touched_row = b.touched_row;
     for (int i = 0; i < n; ++i) {
@@ -135,86 +172,58 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             xw[l] = periodic ? x[l] - W * std::floor(x[l] * inv_w) : x[l];
             px[l] = 0.0;
             py[l] = 0.0;
+            inside[l] = 0;
         }
         int kmax = 0;
         if (!use_grid) {
             kmax = n_entries;
+            for (int k = 0; k < kmax; ++k) {
+                const double exk = ex[k], eyk = ey[k], er2k = er2[k];  // every lane tests entry k
 #pragma omp simd
-            for (int l = 0; l < L; ++l) {
-                first[l] = 0;
-                count[l] = n_entries;
+                for (int l = 0; l < L; ++l) {
+                    const double dx = xw[l] - exk, dy = y[l] - eyk;
+                    inside[l] |= (dx * dx + dy * dy < er2k) ? 1 : 0;
+                }
             }
-        } else if (gnx > 0) {
+        } else if (fnx > 0) {
 #pragma omp simd reduction(max : kmax)
             for (int l = 0; l < L; ++l) {
-                const bool inside = (y[l] >= y_lo) & (y[l] < y_hi);
-                const int cx = cell_coordinate(xw[l] * inv_cell_w, gnx);
-                const int cy = cell_coordinate((y[l] - y_lo) * inv_cell_h, gny);
-                const int cell = cy * gnx + cx;
-                const int f = cell_start[cell], end = cell_start[cell + 1];
-                const int k = inside ? end - f : 0;
-                first[l] = f;
+                const bool band = (y[l] >= y_lo) & (y[l] < y_hi);  // else GrainGrid::begin is empty
+                const double qx = xw[l] * f_inv_w, qy = (y[l] - y_lo) * f_inv_h;
+                const bool covered = (qx >= 0.0) & (qx < fnx_d) & (qy >= 0.0) & (qy < fny_d);
+                const int cell = cell_coordinate(qy, fny) * fnx + cell_coordinate(qx, fnx);
+                const std::int64_t list = f_list[cell];
+                const int k = (band & covered) ? static_cast<int>(list >> 32) : 0;
+                first[l] = static_cast<int>(list & 0xffffffff);
                 count[l] = k;
+                coarse[l] = cell_coordinate((y[l] - y_lo) * inv_cell_h, gny) * gnx +
+                            cell_coordinate(xw[l] * inv_cell_w, gnx);
+                inside[l] = (band & !covered) ? 1 : 0;  // outside the prefilter: resolve exactly
                 kmax = k > kmax ? k : kmax;
             }
-        }
-        for (int k = 0; k < kmax; ++k) {
-            int any = 0;
-            if (use_grid) {
-#pragma omp simd reduction(| : any)
+            for (int k = 0; k < kmax; ++k) {
+#pragma omp simd
                 for (int l = 0; l < L; ++l) {
                     const bool valid = k < count[l];
                     const int e = valid ? first[l] + k : 0;
-                    const double dx = xw[l] - ex[e], dy = y[l] - ey[e];
-                    const double d2 = dx * dx + dy * dy;
-                    const int h = (valid & (d2 < er2[e])) ? 1 : 0;
-                    entry[l] = e;
-                    hit[l] = h;
-                    any |= h;
-                }
-            } else {
-                // brute force: every lane tests entry k
-                const double exk = ex[k], eyk = ey[k], er2k = er2[k];
-#pragma omp simd reduction(| : any)
-                for (int l = 0; l < L; ++l) {
-                    const double dx = xw[l] - exk, dy = y[l] - eyk;
-                    const double d2 = dx * dx + dy * dy;
-                    const int h = d2 < er2k ? 1 : 0;
-                    entry[l] = k;
-                    hit[l] = h;
-                    any |= h;
+                    const double dx = xw[l] - f_x[e], dy = y[l] - f_y[e];
+                    inside[l] |= (valid & (dx * dx + dy * dy < f_r2[e])) ? 1 : 0;
                 }
             }
-            if (!any) continue;
-#pragma omp simd
-            for (int l = 0; l < L; ++l) {
-                const int e = entry[l];
-                const bool h = hit[l] != 0;
-                const double dx = xw[l] - ex[e], dy = y[l] - ey[e];
-                const double d2 = dx * dx + dy * dy;
-                const double dist = std::sqrt(d2);
-                const bool away = dist > 0.0;  // a point exactly at the centre leaves upwards
-                const double qx = dx / dist, qy = dy / dist;
-                const double nx = away ? qx : 0.0, ny = away ? qy : 1.0;
-                const double depth = er[e] - dist;
-                const double px1 = px[l] + k_pen * depth * nx;
-                const double py1 = py[l] + k_pen * depth * ny;
-                const double x1 = x[l] + depth * nx;
-                const double xw1 = xw[l] + depth * nx;
-                const double y1 = y[l] + depth * ny;
-                const double vn = vx[l] * nx + vy[l] * ny;
-                const bool reflect = h & (vn < 0.0);
-                const double vx1 = vx[l] - 2.0 * vn * nx, vy1 = vy[l] - 2.0 * vn * ny;
-                px[l] = h ? px1 : px[l];
-                py[l] = h ? py1 : py[l];
-                x[l] = h ? x1 : x[l];
-                xw[l] = h ? xw1 : xw[l];
-                y[l] = h ? y1 : y[l];
-                vx[l] = reflect ? vx1 : vx[l];
-                vy[l] = reflect ? vy1 : vy[l];
+        }
+        std::uint32_t lanes_inside = 0;  // one bit per lane, L <= 32
+        for (int l = 0; l < L; ++l) lanes_inside |= static_cast<std::uint32_t>(inside[l]) << l;
+        while (lanes_inside) {
+            const int l = __builtin_ctz(lanes_inside);
+            lanes_inside &= lanes_inside - 1;
+            int e = 0, end = n_entries;  // brute force: every entry
+            if (use_grid) {
+                // GrainGrid::begin of a point in the band
+                e = c.cell_start[coarse[l]];
+                end = c.cell_start[coarse[l] + 1];
             }
-            for (int l = 0; l < L; ++l)
-                if (hit[l]) touched[touched_row[l] + eg[entry[l]]] = 1;
+            resolve_lane(c, e, end, k_pen, x[l], y[l], xw[l], vx[l], vy[l], px[l], py[l],
+                         touched + touched_row[l]);
         }
         if (!periodic) {
 #pragma omp simd
@@ -438,6 +447,7 @@ int measure(const BatchConstants& c, const BatchLanes& b) {
 
 template <int L>
 long run(const BatchConstants& c, const BatchLanes& b) {
+    static_assert(L % 8 == 0 && L <= 32, "8, 16 or 32 lanes: 64-byte rows, a 32-bit lane mask");
     for (long steps = 1;; ++steps) {
         kick_drift<L>(c, b);
         constraints<L>(c, b);

@@ -36,6 +36,56 @@ struct EntryArrays {
     }
 };
 
+// The kernel's contact prefilter (BatchConstants::fnx ...): a grid kPrefilterSplit times finer
+// than the GrainGrid in each direction over the same box. A fine cell lists every grain image
+// whose disc, widened by 'margin', reaches the cell; the margin (1e-9 of the box) is far above
+// the rounding of the point's cell coordinate and of the containment test (about 1e-16).
+constexpr int kPrefilterSplit = 4;
+
+struct ContactPrefilter {
+    int nx = 0, ny = 0;
+    double inv_w = 0.0, inv_h = 0.0;
+    std::vector<std::int64_t> list;  // first | count << 32
+    std::vector<double> x, y, r2;
+
+    explicit ContactPrefilter(const GrainGrid& g) {
+        if (g.nx == 0) return;
+        nx = g.nx * kPrefilterSplit;
+        ny = g.ny * kPrefilterSplit;
+        const double cw = g.width / nx, ch = (g.y_hi - g.y_lo) / ny;
+        inv_w = 1.0 / cw;
+        inv_h = 1.0 / ch;
+        const double margin = 1e-9 * (g.width + (g.y_hi - g.y_lo));
+        std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx) * ny);
+        for (std::size_t k = 0; k < g.all.size(); ++k) {
+            const GridEntry& e = g.all[k];
+            const double r = e.r + margin;
+            const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
+            const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
+            const int y0 = std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
+            const int y1 = std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
+            for (int cy = y0; cy <= y1; ++cy) {
+                for (int cx = x0; cx <= x1; ++cx) {
+                    const double lx = cx * cw, ly = g.y_lo + cy * ch;
+                    const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
+                    const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
+                    if (qx * qx + qy * qy <= r * r)
+                        cells[static_cast<std::size_t>(cy) * nx + cx].push_back(static_cast<int>(k));
+                }
+            }
+        }
+        for (const std::vector<int>& cell : cells) {
+            list.push_back(static_cast<std::int64_t>(x.size()) |
+                           static_cast<std::int64_t>(cell.size()) << 32);
+            for (int k : cell) {
+                x.push_back(g.all[k].x);
+                y.push_back(g.all[k].y);
+                r2.push_back(g.all[k].r2);
+            }
+        }
+    }
+};
+
 // The narrowest of 8, 16, 32 that holds n droplets, at most 'widest'.
 int lanes_for(std::size_t n, int widest) {
     for (int w : {8, 16, 32})
@@ -226,6 +276,17 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
     c.er = entries.r.data();
     c.er2 = entries.r2.data();
     c.eg = entries.grain.data();
+    const ContactPrefilter prefilter(grid);
+    if (c.use_grid) {
+        c.fnx = prefilter.nx;
+        c.fny = prefilter.ny;
+        c.f_inv_w = prefilter.inv_w;
+        c.f_inv_h = prefilter.inv_h;
+        c.f_list = prefilter.list.data();
+        c.f_x = prefilter.x.data();
+        c.f_y = prefilter.y.data();
+        c.f_r2 = prefilter.r2.data();
+    }
 
     std::vector<DropletResult> out(x0s.size());
     const std::size_t n = x0s.size();
