@@ -32,12 +32,14 @@ SimdIsa best_simd_isa() {
     return SimdIsa::sse2;
 }
 
-int default_lanes(SimdIsa isa) {
-    switch (isa == SimdIsa::automatic ? best_simd_isa() : isa) {
-        case SimdIsa::avx512: return 32;
-        case SimdIsa::avx2: return 16;
-        default: return 8;
-    }
+int default_lanes(SimdIsa) {
+    // 32 for every instruction set: more lanes than vector width give each dependent chain of
+    // the constraint passes several independent vectors to overlap. Measured on one core of
+    // an AMD EPYC (Zen 5 class), 200 droplets, ns/point-step at 45 / 284 grains:
+    //   sse2    8: 48 / 51   16: 44 / 48   32: 43 / 47
+    //   avx2    8: 30 / 33   16: 21 / 24   32: 18 / 21
+    //   avx512  8: 29 / 33   16: 19 / 21   32: 14 / 17
+    return 32;
 }
 
 }  // namespace droptort

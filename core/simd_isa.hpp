@@ -12,8 +12,8 @@ enum class SimdIsa {
 const char* to_string(SimdIsa isa);
 bool simd_isa_supported(SimdIsa isa);  // automatic and sse2: always
 SimdIsa best_simd_isa();               // never automatic
-// The lane width the batch kernel uses by default with this instruction set (measured
-// fastest on one core, see README "Batch kernel").
+// The lane width the batch kernel uses by default with this instruction set: the fastest
+// measured on one core (core/simd_isa.cpp), 32 for all three.
 int default_lanes(SimdIsa isa);
 
 }  // namespace droptort

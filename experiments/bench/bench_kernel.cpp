@@ -1,8 +1,15 @@
 // droptort_bench: cost of the simulation kernel per point-step (not part of ctest).
 //   build/release/experiments/bench/droptort_bench --benchmark_counters_tabular=true
 // Media: overlapping discs at porosity 0.7, r = 0.05 (about 45 grains) and r = 0.02 (about 284).
+// BM_kernel_* / BM_bruteforce_*: the scalar kernel, one droplet at a time (simulate_droplet).
+// BM_batch_*/threads:N: the batch kernel behind simulate_droplets, 200 starts per call (one
+// medium's droplets in the paper's sweep), on N TBB threads; wall time, so with 2 threads
+// ns_per_point_step is the cost per point-step of the pair of cores.
 #include <benchmark/benchmark.h>
 
+#include <tbb/global_control.h>
+
+#include <string>
 #include <vector>
 
 #include "core/grain_grid.hpp"
@@ -43,15 +50,42 @@ void run(benchmark::State& state, double radius, Broadphase mode) {
     state.counters["droplets_per_s"] = benchmark::Counter(droplets, benchmark::Counter::kIsRate);
 }
 
+// simulate_droplets over 200 distinct starts per iteration, on state.range(0) threads.
+void run_batch(benchmark::State& state, double radius) {
+    const Medium m = bench_medium(radius);
+    const SimParams p;
+    const int threads = static_cast<int>(state.range(0));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    std::vector<double> x0;
+    for (int k = 0; k < 200; ++k) x0.push_back(0.05 + 0.9 * k / 200.0);
+    double point_steps = 0.0, droplets = 0.0;
+    for (auto _ : state) {
+        const std::vector<DropletResult> r = simulate_droplets(m, p, x0);
+        for (const DropletResult& d : r) point_steps += static_cast<double>(d.steps) * p.np;
+        droplets += static_cast<double>(r.size());
+        benchmark::DoNotOptimize(r.data());
+    }
+    state.SetLabel(std::string(to_string(best_simd_isa())) + ", " + std::to_string(default_lanes(best_simd_isa())) + " lanes");
+    state.counters["grains"] = static_cast<double>(m.grains.size());
+    state.counters["ns_per_point_step"] =
+        benchmark::Counter(point_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["droplets_per_s"] = benchmark::Counter(droplets, benchmark::Counter::kIsRate);
+}
+
 void BM_kernel_45(benchmark::State& s) { run(s, 0.05, Broadphase::grid); }
 void BM_kernel_284(benchmark::State& s) { run(s, 0.02, Broadphase::grid); }
 void BM_bruteforce_45(benchmark::State& s) { run(s, 0.05, Broadphase::brute_force); }
 void BM_bruteforce_284(benchmark::State& s) { run(s, 0.02, Broadphase::brute_force); }
 
+void BM_batch_45(benchmark::State& s) { run_batch(s, 0.05); }
+void BM_batch_284(benchmark::State& s) { run_batch(s, 0.02); }
+
 BENCHMARK(BM_kernel_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_kernel_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_bruteforce_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_bruteforce_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_batch_45)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_batch_284)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace
 
