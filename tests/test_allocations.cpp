@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "core/simulation.hpp"
 
@@ -45,6 +46,31 @@ TEST(Allocations, NonePerStep) {
     ASSERT_GT(long_steps, short_steps + 10000);
     EXPECT_EQ(a, b) << short_steps << " steps vs " << long_steps << " steps";
     EXPECT_GT(a, 0);  // the counter is live: the run's start-up allocates
+}
+
+TEST(Allocations, NonePerStepInTheBatchKernel) {
+    // The same for simulate_droplets: the batch kernel allocates per block and per droplet
+    // (its start), never per step.
+    Medium m;
+    for (int i = 0; i < 20; ++i) m.grains.push_back({0.05 * i, 0.5, 0.04});
+    SimParams short_run, long_run;
+    short_run.stuck_window = 0.05;
+    long_run.stuck_window = 0.5;
+    const std::vector<double> x0 = {0.2, 0.5, 0.7};
+    auto count = [&](const SimParams& p, long& steps) {
+        const long before = g_allocations.load();
+        const std::vector<DropletResult> r = simulate_droplets(m, p, x0);
+        const long n = g_allocations.load() - before;
+        steps = r[1].steps;
+        return n;
+    };
+    long warm = 0, short_steps = 0, long_steps = 0;
+    count(short_run, warm);  // the thread pool's first use allocates
+    const long a = count(short_run, short_steps);
+    const long b = count(long_run, long_steps);
+    ASSERT_GT(long_steps, short_steps + 10000);
+    EXPECT_EQ(a, b) << short_steps << " steps vs " << long_steps << " steps";
+    EXPECT_GT(a, 0);
 }
 
 }  // namespace
