@@ -16,9 +16,11 @@
 namespace droptort {
 namespace {
 
-// Blocks of this many starts per lane: each block refills its lanes with its next start, so
-// lanes stay busy until a block's last droplets; the block count depends only on the number
-// of starts and the lane width, never on the threads.
+// Blocks of about this many starts per lane: each block refills its lanes with its next start,
+// so lanes stay busy until a block's last droplets. The block count depends only on the number
+// of starts and the lane width, never on the threads; block b takes the starts b, b + blocks,
+// b + 2 blocks, ..., so that neighbouring starts, which tend to behave alike (stuck or not),
+// spread over the blocks and the blocks finish at about the same time.
 constexpr std::size_t kStartsPerLane = 4;
 
 // The grid's candidate lists as structure of arrays, for the kernel's per-lane loads.
@@ -106,12 +108,14 @@ struct Context {
     }
 };
 
-// One block of starts, results to out[k] for x0s[k]. Lanes take the block's starts in order
-// as earlier droplets stop; when none are left and at most half the lanes are live, the live
-// ones move to a narrower block. A droplet's bits do not depend on its lane or neighbours.
-void run_block(const Context& ctx, std::span<const double> x0s, DropletResult* out, int widest) {
+// One block: the starts x0s[which[0]], x0s[which[1]], ..., results to out[which[k]]. Lanes
+// take the block's starts in order as earlier droplets stop; when none are left and at most
+// half the lanes are live, the live ones move to a narrower block. A droplet's bits do not
+// depend on its lane or its neighbours.
+void run_block(const Context& ctx, std::span<const double> x0s, std::span<const std::size_t> which,
+               DropletResult* out, int widest) {
     const SimParams& p = ctx.p;
-    const std::size_t n = x0s.size(), stride = ctx.grains + 1;
+    const std::size_t n = which.size(), stride = ctx.grains + 1;
     int L = lanes_for(n, widest);
     DropletBatch batch(p.np, L);
     // touched rows: one per lane of the first (widest) block, plus one for idle lanes
@@ -125,7 +129,7 @@ void run_block(const Context& ctx, std::span<const double> x0s, DropletResult* o
 
     auto load = [&](int lane, int r) {
         const std::size_t k = next++;
-        Droplet d = make_droplet(p, x0s[k], ctx.y0);
+        Droplet d = make_droplet(p, x0s[which[k]], ctx.y0);
         compute_forces(p, d);
         double cx, cy;
         centre_of_mass(d, cx, cy);
@@ -163,9 +167,9 @@ void run_block(const Context& ctx, std::span<const double> x0s, DropletResult* o
                 some_live = lane;
                 continue;
             }
-            DropletResult& res = out[start[lane]];
+            DropletResult& res = out[which[start[lane]]];
             res = DropletResult{};
-            res.x0 = x0s[start[lane]];
+            res.x0 = x0s[which[start[lane]]];
             res.reference_area = ctx.opt.reference_area;
             res.pressure_clamps = batch.clamps(lane);
             finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane), batch.path(lane),
@@ -295,8 +299,9 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t b = r.begin(); b != r.end(); ++b) {
-                              const std::size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
-                              run_block(ctx, x0s.subspan(lo, hi - lo), out.data() + lo, widest);
+                              std::vector<std::size_t> which;
+                              for (std::size_t k = b; k < n; k += blocks) which.push_back(k);
+                              run_block(ctx, x0s, which, out.data(), widest);
                           }
                       });
     return out;
