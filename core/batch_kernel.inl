@@ -97,21 +97,29 @@ void constraints(const BatchConstants& c, const BatchLanes& b) {
 }
 
 // resolve_point (collisions.cpp) for one lane's point, scalar: the candidates [e, end) in
-// list order, each tested at the position the previous ones left.
-inline void resolve_lane(const BatchConstants& c, int e, int end, double k_pen, double& x,
-                         double& y, double& xw, double& vx, double& vy, double& px, double& py,
-                         std::uint8_t* touched) {
+// list order, each tested at the position the previous ones left. The point's state is
+// copied in and out so the touched store (a byte, which may alias anything) does not force it
+// through memory between candidates.
+struct LanePoint {
+    double x, y, xw, vx, vy, px, py;
+};
+
+inline void resolve_lane(const double* __restrict ex, const double* __restrict ey,
+                         const double* __restrict er, const double* __restrict er2,
+                         const int* __restrict eg, int e, int end, double k_pen, LanePoint& q,
+                         std::uint8_t* __restrict touched) {
+    double x = q.x, y = q.y, xw = q.xw, vx = q.vx, vy = q.vy, px = q.px, py = q.py;
     for (; e != end; ++e) {
-        const double dx = xw - c.ex[e], dy = y - c.ey[e];
+        const double dx = xw - ex[e], dy = y - ey[e];
         const double d2 = dx * dx + dy * dy;
-        if (!(d2 < c.er2[e])) continue;
+        if (!(d2 < er2[e])) continue;
         const double dist = std::sqrt(d2);
         double nx = 0.0, ny = 1.0;  // a point exactly at the centre leaves upwards
         if (dist > 0.0) {
             nx = dx / dist;
             ny = dy / dist;
         }
-        const double depth = c.er[e] - dist;
+        const double depth = er[e] - dist;
         px += k_pen * depth * nx;
         py += k_pen * depth * ny;
         x += depth * nx;
@@ -122,8 +130,9 @@ inline void resolve_lane(const BatchConstants& c, int e, int end, double k_pen, 
             vx -= 2.0 * vn * nx;
             vy -= 2.0 * vn * ny;
         }
-        touched[c.eg[e]] = 1;
+        touched[eg[e]] = 1;
     }
+    q = {x, y, xw, vx, vy, px, py};
 }
 
 // Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
@@ -152,7 +161,10 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     const double* __restrict f_r2 = c.f_r2;
     const double* __restrict ex = c.ex;
     const double* __restrict ey = c.ey;
+    const double* __restrict er = c.er;
     const double* __restrict er2 = c.er2;
+    const int* __restrict eg = c.eg;
+    const int* __restrict cell_start = c.cell_start;
     double* __restrict xw = b.scratch;  // x in the [0, W) frame
     int* __restrict first = b.iscratch;
     int* __restrict count = b.iscratch + L;
@@ -219,11 +231,17 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             int e = 0, end = n_entries;  // brute force: every entry
             if (use_grid) {
                 // GrainGrid::begin of a point in the band
-                e = c.cell_start[coarse[l]];
-                end = c.cell_start[coarse[l] + 1];
+                e = cell_start[coarse[l]];
+                end = cell_start[coarse[l] + 1];
             }
-            resolve_lane(c, e, end, k_pen, x[l], y[l], xw[l], vx[l], vy[l], px[l], py[l],
-                         touched + touched_row[l]);
+            LanePoint q{x[l], y[l], xw[l], vx[l], vy[l], px[l], py[l]};
+            resolve_lane(ex, ey, er, er2, eg, e, end, k_pen, q, touched + touched_row[l]);
+            x[l] = q.x;
+            y[l] = q.y;
+            vx[l] = q.vx;
+            vy[l] = q.vy;
+            px[l] = q.px;
+            py[l] = q.py;
         }
         if (!periodic) {
 #pragma omp simd
