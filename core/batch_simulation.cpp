@@ -58,33 +58,44 @@ struct ContactPrefilter {
         inv_w = 1.0 / cw;
         inv_h = 1.0 / ch;
         const double margin = 1e-9 * (g.width + (g.y_hi - g.y_lo));
-        std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx) * ny);
-        for (std::size_t k = 0; k < g.all.size(); ++k) {
-            const GridEntry& e = g.all[k];
-            const double r = e.r + margin;
-            const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
-            const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
-            const int y0 = std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
-            const int y1 = std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
-            for (int cy = y0; cy <= y1; ++cy) {
-                for (int cx = x0; cx <= x1; ++cx) {
-                    const double lx = cx * cw, ly = g.y_lo + cy * ch;
-                    const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
-                    const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
-                    if (qx * qx + qy * qy <= r * r)
-                        cells[static_cast<std::size_t>(cy) * nx + cx].push_back(static_cast<int>(k));
+        // Two passes over the same cells: count per cell, then fill.
+        std::vector<int> count(static_cast<std::size_t>(nx) * ny, 0), fill;
+        auto for_each_cell = [&](auto&& visit) {
+            for (std::size_t k = 0; k < g.all.size(); ++k) {
+                const GridEntry& e = g.all[k];
+                const double r = e.r + margin;
+                const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
+                const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
+                const int y0 = std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
+                const int y1 = std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
+                for (int cy = y0; cy <= y1; ++cy) {
+                    for (int cx = x0; cx <= x1; ++cx) {
+                        const double lx = cx * cw, ly = g.y_lo + cy * ch;
+                        const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
+                        const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
+                        if (qx * qx + qy * qy <= r * r) visit(static_cast<std::size_t>(cy) * nx + cx, e);
+                    }
                 }
             }
+        };
+        for_each_cell([&](std::size_t cell, const GridEntry&) { ++count[cell]; });
+        list.resize(count.size());
+        fill.resize(count.size());
+        std::int64_t first = 0;
+        for (std::size_t cell = 0; cell < count.size(); ++cell) {
+            list[cell] = first | static_cast<std::int64_t>(count[cell]) << 32;
+            fill[cell] = static_cast<int>(first);
+            first += count[cell];
         }
-        for (const std::vector<int>& cell : cells) {
-            list.push_back(static_cast<std::int64_t>(x.size()) |
-                           static_cast<std::int64_t>(cell.size()) << 32);
-            for (int k : cell) {
-                x.push_back(g.all[k].x);
-                y.push_back(g.all[k].y);
-                r2.push_back(g.all[k].r2);
-            }
-        }
+        x.resize(static_cast<std::size_t>(first));
+        y.resize(x.size());
+        r2.resize(x.size());
+        for_each_cell([&](std::size_t cell, const GridEntry& e) {
+            const auto k = static_cast<std::size_t>(fill[cell]++);
+            x[k] = e.x;
+            y[k] = e.y;
+            r2[k] = e.r2;
+        });
     }
 };
 
