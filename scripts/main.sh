@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: builds droptort and runs the default search (the paper's local search with
-# the robust objective on the embedded default medium: overlapping grains, r = 0.05,
+# The main job: builds droptort and runs the default search (experiments/configs/search-default.json:
+# the paper's local search, 4 candidates per iteration in parallel, with the robust objective on the embedded default medium: overlapping grains, r = 0.05,
 # porosity 0.7, seed 1), writing out/main/{best.json,best.png,trace.csv} and printing the
 # held-out robustness of the layout found.
 set -euo pipefail
@@ -8,4 +8,4 @@ cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 bash scripts/build.sh release
 rm -rf out/main
-build/release/experiments/droptort search --evaluations "${DROPTORT_EVALUATIONS:-5000}" --out out/main
+build/release/experiments/droptort search --config experiments/configs/search-default.json --out out/main
