@@ -42,7 +42,9 @@ struct EntryArrays {
 // than the GrainGrid in each direction over the same box. A fine cell lists every grain image
 // whose disc, widened by 'margin', reaches the cell; the margin (1e-9 of the box) is far above
 // the rounding of the point's cell coordinate and of the containment test (about 1e-16).
-constexpr int kPrefilterSplit = 4;
+// Split 2 runs as fast as 4 (A/B, 200 droplets: 16.4 vs 16.6 ns/point-step at 284 grains)
+// and costs a quarter of the memory and set-up per call (284 grains: 0.5 ms instead of 2.9).
+constexpr int kPrefilterSplit = 2;
 
 struct ContactPrefilter {
     int nx = 0, ny = 0;
