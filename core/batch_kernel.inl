@@ -18,7 +18,7 @@
 // - a scalar branch becomes "compute both, select": `over ? ax1 : ax` keeps the old value
 //   bit for bit where the scalar code skipped the update (adding zero instead would turn
 //   -0.0 into +0.0 and is not the same for NaN);
-// - collisions per point and lane in candidate order, by resolve_point's own scalar code.
+// - collisions per point and lane in candidate order, by a scalar copy of resolve_point.
 // Conditions combine with & and | rather than && and ||: the same truth values without the
 // short-circuit branches that would keep GCC from vectorizing a loop.
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
@@ -455,7 +455,12 @@ int measure(const BatchConstants& c, const BatchLanes& b) {
         ref_y[l] = (going & descended) ? cy : ref_y[l];
         ref_t[l] = (going & descended) ? t : ref_t[l];
         const bool cap = going & (s >= max_steps) & !no_progress;
-        const double code = bad ? 1.0 : blow ? 2.0 : exited ? 3.0 : no_progress ? 4.0 : cap ? 5.0 : 0.0;
+        const double code = bad           ? 1.0
+                            : blow        ? 2.0
+                            : exited      ? 3.0
+                            : no_progress ? 4.0
+                            : cap         ? 5.0
+                                          : 0.0;
         const bool is_live = live[l] != 0.0;
         stop[l] = is_live ? code : 0.0;
         stopped |= (is_live & (code != 0.0)) ? 1 : 0;

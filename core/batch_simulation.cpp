@@ -68,14 +68,17 @@ struct ContactPrefilter {
                 const double r = e.r + margin;
                 const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
                 const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
-                const int y0 = std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
-                const int y1 = std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
+                const int y0 =
+                    std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
+                const int y1 =
+                    std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
                 for (int cy = y0; cy <= y1; ++cy) {
                     for (int cx = x0; cx <= x1; ++cx) {
                         const double lx = cx * cw, ly = g.y_lo + cy * ch;
                         const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
                         const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
-                        if (qx * qx + qy * qy <= r * r) visit(static_cast<std::size_t>(cy) * nx + cx, e);
+                        if (qx * qx + qy * qy <= r * r)
+                            visit(static_cast<std::size_t>(cy) * nx + cx, e);
                     }
                 }
             }
@@ -168,7 +171,8 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
     }
     while (live > 0) {
         BatchLanes& v = batch.lanes_view();
-        for (int lane = 0; lane < L; ++lane) row_offset[lane] = row[lane] * static_cast<int>(stride);
+        for (int lane = 0; lane < L; ++lane)
+            row_offset[lane] = row[lane] * static_cast<int>(stride);
         v.touched = touched.data();
         v.touched_row = row_offset.data();
         ctx.kernel(L)(ctx.c, v);
@@ -185,10 +189,10 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
             res.x0 = x0s[which[start[lane]]];
             res.reference_area = ctx.opt.reference_area;
             res.pressure_clamps = batch.clamps(lane);
-            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane), batch.path(lane),
-                          batch.area_min(lane), batch.area_max(lane),
-                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains, p,
-                          ctx.H);
+            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane),
+                          batch.path(lane), batch.area_min(lane), batch.area_max(lane),
+                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains,
+                          p, ctx.H);
             if (next < n) {
                 load(lane, row[lane]);
                 some_live = lane;

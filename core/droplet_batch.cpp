@@ -8,7 +8,8 @@ namespace {
 
 constexpr std::align_val_t kAlign{64};
 constexpr int kPointArrays = 11;  // x y vx vy fx fy px py d0 half_lmax lmax2
-constexpr int kLaneArrays = 12;   // sx sy ref_y ref_t area_min area_max path steps since clamps live stop
+// sx sy ref_y ref_t area_min area_max path steps since_sample clamps live stop
+constexpr int kLaneArrays = 12;
 
 }  // namespace
 
@@ -17,8 +18,9 @@ void DropletBatch::Free::operator()(double* p) const { ::operator delete[](p, kA
 DropletBatch::DropletBatch(int np, int lanes) : np_(np), lanes_(lanes) {
     const std::size_t L = static_cast<std::size_t>(lanes), P = static_cast<std::size_t>(np) * L;
     // Every array starts on a 64-byte boundary: lanes is a multiple of 8 doubles.
-    const std::size_t doubles = kPointArrays * P + (kLaneArrays + kBatchScratchDoubles) * L +
-                                (kBatchScratchInts * L * sizeof(int) + sizeof(double) - 1) / sizeof(double);
+    const std::size_t doubles =
+        kPointArrays * P + (kLaneArrays + kBatchScratchDoubles) * L +
+        (kBatchScratchInts * L * sizeof(int) + sizeof(double) - 1) / sizeof(double);
     mem_.reset(static_cast<double*>(::operator new[](doubles * sizeof(double), kAlign)));
     double* q = mem_.get();
     for (std::size_t k = 0; k < doubles; ++k) q[k] = 0.0;

@@ -23,7 +23,8 @@ namespace {
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Every field of DropletResult that simulate_droplets fills, compared by bits.
-void expect_identical(const DropletResult& batch, const DropletResult& scalar, const std::string& where) {
+void expect_identical(const DropletResult& batch, const DropletResult& scalar,
+                      const std::string& where) {
     SCOPED_TRACE(where);
     EXPECT_EQ(batch.status, scalar.status);
     EXPECT_EQ(batch.reason, scalar.reason);
@@ -73,17 +74,33 @@ std::vector<Scene> scenes() {
         for (int i = 0; i < 9; ++i) m.grains.push_back({0.03 + 0.04 * i, 0.5, 0.035});
         s.push_back({"mixed exits and a floor", m, SimParams{}, spread(37, 0.01, 0.99), {}});
     }
-    s.push_back({"porosity 0.7, r = 0.05", test::random_medium(0.7, 1), SimParams{}, spread(24, 0.02, 0.98), {}});
-    s.push_back({"porosity 0.6, r = 0.02", test::random_medium(0.6, 4, 0.02), SimParams{}, spread(20, 0.03, 0.97), {}});
+    s.push_back({"porosity 0.7, r = 0.05",
+                 test::random_medium(0.7, 1),
+                 SimParams{},
+                 spread(24, 0.02, 0.98),
+                 {}});
+    s.push_back({"porosity 0.6, r = 0.02",
+                 test::random_medium(0.6, 4, 0.02),
+                 SimParams{},
+                 spread(20, 0.03, 0.97),
+                 {}});
     {
         SimParams p;
         p.k_pen = 1e200;  // contact blows the ring up to infinities and NaN
-        s.push_back({"NaN blow-up in some lanes", left_half(test::random_medium(0.7, 1)), p, spread(20, 0.025, 0.975), {}});
+        s.push_back({"NaN blow-up in some lanes",
+                     left_half(test::random_medium(0.7, 1)),
+                     p,
+                     spread(20, 0.025, 0.975),
+                     {}});
     }
     {
         SimParams p;
         p.k_pen = 1e30;  // contact blows the area past blowup_area, finite
-        s.push_back({"area blow-up in some lanes", left_half(test::random_medium(0.7, 1)), p, spread(12, 0.025, 0.975), {}});
+        s.push_back({"area blow-up in some lanes",
+                     left_half(test::random_medium(0.7, 1)),
+                     p,
+                     spread(12, 0.025, 0.975),
+                     {}});
     }
     {
         SimParams p;
@@ -91,7 +108,8 @@ std::vector<Scene> scenes() {
         p.path_sample_interval = 7;
         SimOptions o;
         o.measure_area_ratio = true;
-        s.push_back({"time cap, sampled path, S0", test::random_medium(0.6, 2), p, spread(10, 0.05, 0.95), o});
+        s.push_back({"time cap, sampled path, S0", test::random_medium(0.6, 2), p,
+                     spread(10, 0.05, 0.95), o});
     }
     {
         Medium m = test::random_medium(0.7, 5);
@@ -102,14 +120,16 @@ std::vector<Scene> scenes() {
     {
         SimOptions o;
         o.broadphase = Broadphase::brute_force;
-        s.push_back({"brute force", test::random_medium(0.65, 7), SimParams{}, spread(9, 0.1, 0.9), o});
+        s.push_back(
+            {"brute force", test::random_medium(0.65, 7), SimParams{}, spread(9, 0.1, 0.9), o});
     }
     {
         SimParams p;
         p.np = 13;  // an odd ring: lanes do not line up with points
         p.nRT = 1e-6;
         p.area_clamp = 0.5;  // crushed below the clamp: pressure_clamps counts
-        s.push_back({"np = 13, clamped pressure", test::random_medium(0.6, 2), p, spread(9, 0.1, 0.9), {}});
+        s.push_back(
+            {"np = 13, clamped pressure", test::random_medium(0.6, 2), p, spread(9, 0.1, 0.9), {}});
     }
     s.push_back({"no grains", Medium{}, SimParams{}, spread(9, 0.1, 0.9), {}});
     return s;
@@ -144,7 +164,8 @@ TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
                 ASSERT_EQ(got.size(), ref.size());
                 for (std::size_t i = 0; i < ref.size(); ++i)
                     expect_identical(got[i], ref[i],
-                                     sc.name + ", " + to_string(isa) + ", " + std::to_string(lanes) +
+                                     sc.name + ", " + to_string(isa) + ", " +
+                                         std::to_string(lanes) +
                                          " lanes, x0 = " + std::to_string(sc.starts[i]));
             }
         }
@@ -198,11 +219,13 @@ TEST(BatchKernel, ThreadCountAndLaneWidthDoNotChangeAnyResult) {
     }
     for (std::size_t k = 1; k < runs.size(); ++k)
         for (std::size_t i = 0; i < x0.size(); ++i)
-            expect_identical(runs[k][i], runs[0][i], "run " + std::to_string(k) + ", start " + std::to_string(i));
+            expect_identical(runs[k][i], runs[0][i],
+                             "run " + std::to_string(k) + ", start " + std::to_string(i));
     // and a sample of them against the scalar kernel
     const GrainGrid grid = build_grain_grid(m);
     for (std::size_t i = 0; i < x0.size(); i += 37)
-        expect_identical(runs[0][i], simulate_droplet(m, grid, SimParams{}, x0[i]), "scalar, start " + std::to_string(i));
+        expect_identical(runs[0][i], simulate_droplet(m, grid, SimParams{}, x0[i]),
+                         "scalar, start " + std::to_string(i));
 }
 
 TEST(BatchKernel, RecordingsTakeTheScalarPath) {

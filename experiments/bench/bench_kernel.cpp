@@ -55,7 +55,8 @@ void run_batch(benchmark::State& state, double radius) {
     const Medium m = bench_medium(radius);
     const SimParams p;
     const int threads = static_cast<int>(state.range(0));
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads));
     std::vector<double> x0;
     for (int k = 0; k < 200; ++k) x0.push_back(0.05 + 0.9 * k / 200.0);
     double point_steps = 0.0, droplets = 0.0;
@@ -65,7 +66,8 @@ void run_batch(benchmark::State& state, double radius) {
         droplets += static_cast<double>(r.size());
         benchmark::DoNotOptimize(r.data());
     }
-    state.SetLabel(std::string(to_string(best_simd_isa())) + ", " + std::to_string(default_lanes(best_simd_isa())) + " lanes");
+    state.SetLabel(std::string(to_string(best_simd_isa())) + ", " +
+                   std::to_string(default_lanes(best_simd_isa())) + " lanes");
     state.counters["grains"] = static_cast<double>(m.grains.size());
     state.counters["ns_per_point_step"] =
         benchmark::Counter(point_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -84,8 +86,20 @@ BENCHMARK(BM_kernel_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_kernel_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_bruteforce_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_bruteforce_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_batch_45)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
-BENCHMARK(BM_batch_284)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_batch_45)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+BENCHMARK(BM_batch_284)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 }  // namespace
 
