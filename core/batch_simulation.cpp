@@ -42,7 +42,9 @@ struct EntryArrays {
 // than the GrainGrid in each direction over the same box. A fine cell lists every grain image
 // whose disc, widened by 'margin', reaches the cell; the margin (1e-9 of the box) is far above
 // the rounding of the point's cell coordinate and of the containment test (about 1e-16).
-constexpr int kPrefilterSplit = 4;
+// Split 2 runs as fast as 4 (A/B, 200 droplets: 16.4 vs 16.6 ns/point-step at 284 grains)
+// and costs a quarter of the memory and set-up per call (284 grains: 0.5 ms instead of 2.9).
+constexpr int kPrefilterSplit = 2;
 
 struct ContactPrefilter {
     int nx = 0, ny = 0;
@@ -66,14 +68,17 @@ struct ContactPrefilter {
                 const double r = e.r + margin;
                 const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
                 const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
-                const int y0 = std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
-                const int y1 = std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
+                const int y0 =
+                    std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
+                const int y1 =
+                    std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
                 for (int cy = y0; cy <= y1; ++cy) {
                     for (int cx = x0; cx <= x1; ++cx) {
                         const double lx = cx * cw, ly = g.y_lo + cy * ch;
                         const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
                         const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
-                        if (qx * qx + qy * qy <= r * r) visit(static_cast<std::size_t>(cy) * nx + cx, e);
+                        if (qx * qx + qy * qy <= r * r)
+                            visit(static_cast<std::size_t>(cy) * nx + cx, e);
                     }
                 }
             }
@@ -166,7 +171,8 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
     }
     while (live > 0) {
         BatchLanes& v = batch.lanes_view();
-        for (int lane = 0; lane < L; ++lane) row_offset[lane] = row[lane] * static_cast<int>(stride);
+        for (int lane = 0; lane < L; ++lane)
+            row_offset[lane] = row[lane] * static_cast<int>(stride);
         v.touched = touched.data();
         v.touched_row = row_offset.data();
         ctx.kernel(L)(ctx.c, v);
@@ -183,10 +189,10 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
             res.x0 = x0s[which[start[lane]]];
             res.reference_area = ctx.opt.reference_area;
             res.pressure_clamps = batch.clamps(lane);
-            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane), batch.path(lane),
-                          batch.area_min(lane), batch.area_max(lane),
-                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains, p,
-                          ctx.H);
+            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane),
+                          batch.path(lane), batch.area_min(lane), batch.area_max(lane),
+                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains,
+                          p, ctx.H);
             if (next < n) {
                 load(lane, row[lane]);
                 some_live = lane;
