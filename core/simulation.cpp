@@ -138,8 +138,11 @@ std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p
     const GrainGrid grid = build_grain_grid(m);
     SimOptions o = opt;
     if (o.measure_area_ratio && o.reference_area == 0.0) o.reference_area = equilibrium_area(p);
-    // Recordings grow per step; they stay on the scalar reference path.
+    // Recordings grow per step; they stay on the scalar reference path. So do calls with so
+    // few starts that a block of 8 lanes would be mostly idle: one 8-lane step costs about as
+    // much as 2.5 scalar droplet steps (measured: 1 droplet, 240 vs 95 ns per point-step).
     if (o.record_path || o.record_area_every > 0) return simulate_each(m, grid, p, x0s, o);
+    if (o.lanes == 0 && x0s.size() < kBatchMinStarts) return simulate_each(m, grid, p, x0s, o);
     return simulate_droplets_batch(m, grid, p, x0s, o);
 }
 

@@ -21,8 +21,9 @@ struct SimOptions {
     Broadphase broadphase = Broadphase::grid;
     double start_y = 0.0;         // 0: the default start height, start_height()
     // simulate_droplets runs the batch kernel (core/batch_simulation.cpp): this many droplets
-    // side by side in SIMD lanes, 8, 16 or 32 (0: default_lanes(simd)). Results do not depend
-    // on either setting: every lane computes the scalar kernel's bits.
+    // side by side in SIMD lanes, 8, 16 or 32 (0: default_lanes(simd), and the scalar kernel
+    // for fewer than kBatchMinStarts starts). Results do not depend on either setting: every
+    // lane computes the scalar kernel's bits.
     int lanes = 0;
     SimdIsa simd = SimdIsa::automatic;  // the batch kernel's instruction set (tests force others)
 };
@@ -38,10 +39,14 @@ double equilibrium_area(const SimParams& p);
 DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,
                                const SimOptions& opt = {});
 
+// With lanes = 0, fewer starts than this run on the scalar kernel, which is faster for them.
+inline constexpr std::size_t kBatchMinStarts = 4;
+
 // Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
 // depends only on its own start and equals simulate_droplet's bit for bit, for any thread
 // count, lane width or instruction set. Runs the batch kernel; with recordings (record_path,
-// record_area_every) every droplet runs simulate_droplet instead. Throws InputError for bad
+// record_area_every), or fewer than kBatchMinStarts starts and lanes = 0, every droplet runs
+// simulate_droplet instead. Throws InputError for bad
 // parameters, lanes not in {0, 8, 16, 32} or a simd the CPU does not support.
 std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
                                              std::span<const double> x0s,

@@ -228,6 +228,24 @@ TEST(BatchKernel, ThreadCountAndLaneWidthDoNotChangeAnyResult) {
                          "scalar, start " + std::to_string(i));
 }
 
+TEST(BatchKernel, OneAndTwoDropletsInABlockOfIdleLanes) {
+    // Forced onto the batch kernel (lanes set), a block of 8 lanes with 1 or 2 live droplets;
+    // with lanes = 0 so few starts run on the scalar kernel. Same bits either way.
+    const Medium m = test::random_medium(0.7, 2);
+    const GrainGrid grid = build_grain_grid(m);
+    for (const std::vector<double>& x0 : {std::vector<double>{0.4}, std::vector<double>{0.2, 0.8}}) {
+        for (int lanes : {0, 8, 32}) {
+            SimOptions o;
+            o.lanes = lanes;
+            const auto got = simulate_droplets(m, SimParams{}, x0, o);
+            for (std::size_t i = 0; i < x0.size(); ++i)
+                expect_identical(got[i], simulate_droplet(m, grid, SimParams{}, x0[i]),
+                                 std::to_string(x0.size()) + " starts, " + std::to_string(lanes) +
+                                     " lanes");
+        }
+    }
+}
+
 TEST(BatchKernel, RecordingsTakeTheScalarPath) {
     const Medium m = test::random_medium(0.7, 1);
     SimOptions o;
