@@ -175,33 +175,40 @@ TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
 TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
     // The comparison above is only as good as its scenes: check they reach every ending.
     std::set<std::string> reasons;
-    long shortest = 1L << 40, longest = 0;
     for (const Scene& sc : scenes()) {
-        for (const DropletResult& r : scalar_results(sc)) {
-            reasons.insert(r.reason.substr(0, r.reason.find(' ')));
-            if (sc.name == "mixed exits and a floor") {
-                shortest = std::min(shortest, r.steps);
-                longest = std::max(longest, r.steps);
-            }
-            if (sc.name == "np = 13, clamped pressure") {
-                EXPECT_GT(r.pressure_clamps, 0);
-            }
+        const std::vector<DropletResult> r = scalar_results(sc);
+        for (const DropletResult& d : r) reasons.insert(d.reason.substr(0, d.reason.find(' ')));
+        auto count = [&](Status st, const char* reason) {
+            return std::count_if(r.begin(), r.end(), [&](const DropletResult& d) {
+                return d.status == st && d.reason.starts_with(reason);
+            });
+        };
+        if (sc.name == "mixed exits and a floor") {
+            // stuck on the floor and exited, at very different times, in one block
+            EXPECT_GT(count(Status::stuck, "no progress"), 0);
+            EXPECT_GT(count(Status::exited, ""), 0);
+            const auto [lo, hi] = std::minmax_element(
+                r.begin(), r.end(),
+                [](const DropletResult& a, const DropletResult& b) { return a.steps < b.steps; });
+            EXPECT_GT(hi->steps, 2 * lo->steps);
+        }
+        if (sc.name == "NaN blow-up in some lanes") {
+            EXPECT_GT(count(Status::failed, "non-finite"), 0);
+            EXPECT_GT(count(Status::exited, ""), 0);
+        }
+        if (sc.name == "area blow-up in some lanes") {
+            EXPECT_GT(count(Status::failed, "blow-up"), 0);
+            EXPECT_GT(count(Status::exited, ""), 0);
+        }
+        if (sc.name == "time cap, sampled path, S0") {
+            EXPECT_GT(count(Status::stuck, "time cap"), 0);
+        }
+        if (sc.name == "np = 13, clamped pressure") {
+            for (const DropletResult& d : r) EXPECT_GT(d.pressure_clamps, 0);
         }
     }
-    EXPECT_TRUE(reasons.count(""));            // exited
-    EXPECT_TRUE(reasons.count("non-finite"));  // NaN
-    EXPECT_TRUE(reasons.count("blow-up:"));
-    EXPECT_TRUE(reasons.count("no"));          // "no progress": stuck
-    EXPECT_TRUE(reasons.count("time"));        // "time cap"
-    EXPECT_GT(longest, 2 * shortest);
-    // Some lanes of the NaN scene fail and others exit, so a block mixes both.
-    int failed = 0, exited = 0;
-    for (const DropletResult& r : scalar_results(scenes()[3])) {
-        failed += r.status == Status::failed && r.reason.starts_with("non-finite");
-        exited += r.status == Status::exited;
-    }
-    EXPECT_GT(failed, 0);
-    EXPECT_GT(exited, 0);
+    for (const char* reason : {"", "non-finite", "blow-up:", "no", "time"})
+        EXPECT_TRUE(reasons.count(reason)) << reason;
 }
 
 TEST(BatchKernel, ThreadCountAndLaneWidthDoNotChangeAnyResult) {
@@ -233,7 +240,8 @@ TEST(BatchKernel, OneAndTwoDropletsInABlockOfIdleLanes) {
     // with lanes = 0 so few starts run on the scalar kernel. Same bits either way.
     const Medium m = test::random_medium(0.7, 2);
     const GrainGrid grid = build_grain_grid(m);
-    for (const std::vector<double>& x0 : {std::vector<double>{0.4}, std::vector<double>{0.2, 0.8}}) {
+    const std::vector<std::vector<double>> starts = {{0.4}, {0.2, 0.8}};
+    for (const std::vector<double>& x0 : starts) {
         for (int lanes : {0, 8, 32}) {
             SimOptions o;
             o.lanes = lanes;
