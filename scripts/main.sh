@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: builds droptort and runs the default search (experiments/configs/search-default.json:
-# the paper's local search, 4 candidates per iteration in parallel, with the robust objective on the embedded default medium: overlapping grains, r = 0.05,
+# the paper's local search, 8 candidates per iteration in parallel, with the robust objective on the embedded default medium: overlapping grains, r = 0.05,
 # porosity 0.7, seed 1), writing out/main/{best.json,best.png,trace.csv} and printing the
 # held-out robustness of the layout found.
 set -euo pipefail
