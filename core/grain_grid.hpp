@@ -31,10 +31,11 @@ struct GrainGrid {
             end = nullptr;
             return nullptr;
         }
-        int cx = static_cast<int>(xw * inv_cell_w);
-        int cy = static_cast<int>((y - y_lo) * inv_cell_h);
-        cx = cx < 0 ? 0 : (cx >= nx ? nx - 1 : cx);
-        cy = cy < 0 ? 0 : (cy >= ny ? ny - 1 : cy);
+        // Clamped before the conversion: a NaN or huge coordinate has no int (undefined
+        // behaviour); it lands in an edge cell, as the batch kernel assumes.
+        const double fx = xw * inv_cell_w, fy = (y - y_lo) * inv_cell_h;
+        const int cx = fx > 0.0 ? (fx < nx ? static_cast<int>(fx) : nx - 1) : 0;
+        const int cy = fy > 0.0 ? (fy < ny ? static_cast<int>(fy) : ny - 1) : 0;
         const int c = cy * nx + cx;
         end = entries.data() + cell_start[static_cast<std::size_t>(c) + 1];
         return entries.data() + cell_start[static_cast<std::size_t>(c)];
