@@ -282,8 +282,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             ro.thin_paths.push_back(simulate_droplets(m, c.params, mid, so).front().path);
         }
         char title[200];
-        std::snprintf(title, sizeof title, "%s, %s objective: value %.4f, T(middle) %.4f, held-out mean %.4f",
+        std::snprintf(title, sizeof title, "%s, %s objective: value %.4f, T(middle) %.4f%s, held-out mean %.4f",
                       optimizer->name().c_str(), objective.name().c_str(), best.e.value, single.tortuosity,
+                      single.status == Status::exited ? "" : (std::string(" ") + to_string(single.status)).c_str(),
                       robustness.back().mean);
         ro.title = title;
         PendingFile png(out / "best.png");
@@ -293,10 +294,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         fs::rename(trace_partial, out / "trace.csv");
         if (!global.quiet) {
             std::printf("%s with the %s objective: %ld evaluations (%s), best value %.6f at evaluation %ld, "
-                        "T(middle start) %.6f, porosity %.4f (start %.4f)\n",
+                        "T(middle start) %.6f (%s), porosity %.4f (start %.4f)\n",
                         optimizer->name().c_str(), objective.name().c_str(), ev.count(),
                         failure ? "error" : ev.stop_reason().c_str(), best.e.value, best.index, single.tortuosity,
-                        best_medium.porosity, full.start_porosity());
+                        to_string(single.status), best_medium.porosity, full.start_porosity());
             std::printf("held-out robustness (%d fresh starts):\n%s", c.robustness.starts,
                         robustness_lines(robustness).c_str());
             std::printf("wrote %s/best.json, best.png, trace.csv\n", out.string().c_str());
