@@ -13,9 +13,9 @@ BestFile read_best_file(const nlohmann::json& j, const std::string& where) {
     try {
     b.medium = medium_from_json(j.at("medium"), where + ".medium");
     if (j.contains("params")) b.params = params_from_json(j["params"], SimParams{}, where + ".params");
-    nlohmann::json cfg = {{"objective", j.at("objective").at("settings")}};
-    cfg["objective"].erase("free_grains");
-    b.objective = search_config_from_json(cfg, where).objective;
+    nlohmann::json settings = j.at("objective").at("settings");
+    settings.erase("free_grains");  // a restricted search's note, not a setting
+    b.objective = objective_settings_from_json(settings, where + ".objective.settings");
     if (!j.at("value").is_number() || !j.at("tortuosity").is_number())
         throw InputError(where, "value and tortuosity must be numbers");
     b.value = j["value"].get<double>();

@@ -8,9 +8,7 @@
 
 namespace droptort {
 
-namespace {
-
-ObjectiveSettings objective_from_json(const nlohmann::json& j, const std::string& path) {
+ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path) {
     JsonObject o(j, path);
     ObjectiveSettings s;
     o.get("kind", s.kind);
@@ -32,6 +30,8 @@ ObjectiveSettings objective_from_json(const nlohmann::json& j, const std::string
     }
     return s;
 }
+
+namespace {
 
 nlohmann::json objective_to_json(const ObjectiveSettings& s) {
     nlohmann::json j = {{"kind", s.kind},
@@ -60,7 +60,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
         c.medium = *m;
     }
     if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
-    if (const nlohmann::json* ob = o.raw("objective")) c.objective = objective_from_json(*ob, o.path_of("objective"));
+    if (const nlohmann::json* ob = o.raw("objective")) c.objective = objective_settings_from_json(*ob, o.path_of("objective"));
     o.get("optimizer", c.optimizer);
     if (const nlohmann::json* s = o.raw("optimizer_settings")) {
         if (!s->is_object()) throw InputError(o.path_of("optimizer_settings"), "must be an object");

@@ -35,6 +35,8 @@ struct SearchConfig {
 // Parses a config document strictly (unknown keys and wrong types name their path).
 SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json search_config_to_json(const SearchConfig& c);
+// The "objective" section alone (also stored in a best.json); validated.
+ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path);
 // The embedded default medium: overlapping discs, r = 0.05, target porosity 0.7, seed 1.
 Medium default_medium();
 // The config's medium (file paths relative to the working directory).

@@ -75,15 +75,20 @@ Evaluation TortuosityObjective::score(const Medium& m, const std::vector<Droplet
     e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
     int stuck = 0, exited = 0;
     double sum_exited = 0.0;
+    double sum = 0.0;  // stuck starts count as stuck_value, failed ones as 0; in start order
     std::vector<int> touched;
     for (const DropletResult& d : drops) {
         e.steps += d.steps;
         touched.insert(touched.end(), d.touched_grains.begin(), d.touched_grains.end());
-        if (d.status == Status::failed) ++e.failed;
-        else if (d.status == Status::stuck) ++stuck;
-        else {
+        if (d.status == Status::failed) {
+            ++e.failed;
+        } else if (d.status == Status::stuck) {
+            ++stuck;
+            sum += settings_.stuck_value;
+        } else {
             ++exited;
             sum_exited += d.tortuosity;
+            sum += d.tortuosity;
         }
     }
     std::sort(touched.begin(), touched.end());
@@ -92,10 +97,6 @@ Evaluation TortuosityObjective::score(const Medium& m, const std::vector<Droplet
     const double n = static_cast<double>(drops.size());
     e.stuck_fraction = stuck / n;
     e.tortuosity = exited > 0 ? sum_exited / exited : 0.0;
-    // Stuck starts count as stuck_value in the mean (summed in start order: same bits on replay).
-    double sum = 0.0;
-    for (const DropletResult& d : drops)
-        sum += d.status == Status::exited ? d.tortuosity : (d.status == Status::stuck ? settings_.stuck_value : 0.0);
     e.value = sum / n;
     if (e.failed > 0) e.status = "failed";
     else if (settings_.kind == "single" ? stuck > 0 : e.stuck_fraction > settings_.max_stuck_fraction) e.status = "stuck";
