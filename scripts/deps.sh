@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ ninja-build pkg-config git
   libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev
+  libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev libpagmo-dev
   "$@"
 )
 missing=()

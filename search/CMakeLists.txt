@@ -1,6 +1,9 @@
 # Pluggable optimizers and the one evaluator they share (DESIGN §4).
 # Debian ships the C++ build of NLopt (libnlopt_cxx, target NLopt::nlopt_cxx) beside the C one.
 find_package(NLopt CONFIG REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+# pagmo2 (libpagmo-dev): population-based optimizers; its headers pull in Boost.
+find_package(Pagmo CONFIG REQUIRED)
 add_library(droptort_search STATIC
-  eval_record.cpp evaluator.cpp local_search.cpp nlopt_optimizer.cpp random_search.cpp registry.cpp)
-target_link_libraries(droptort_search PUBLIC droptort_objectives PRIVATE NLopt::nlopt_cxx)
+  eval_record.cpp evaluator.cpp local_search.cpp nlopt_optimizer.cpp pagmo_optimizer.cpp pagmo_problem.cpp
+  random_search.cpp registry.cpp)
+target_link_libraries(droptort_search PUBLIC droptort_objectives PRIVATE NLopt::nlopt_cxx Pagmo::pagmo)

@@ -4,6 +4,7 @@
 #include "search/local_search.hpp"
 #include "search/nlopt_optimizer.hpp"
 #include "search/optimizer.hpp"
+#include "search/pagmo_optimizer.hpp"
 #include "search/random_search.hpp"
 
 namespace droptort {
@@ -14,6 +15,7 @@ std::vector<OptimizerInfo> optimizer_list() {
         {"random-search", "baseline: random layouts of the same grains"},
     };
     for (const NloptAlgorithmInfo& a : nlopt_algorithms()) v.push_back({"nlopt:" + a.name, "NLopt " + a.description});
+    for (const PagmoAlgorithmInfo& a : pagmo_algorithms()) v.push_back({"pagmo:" + a.name, "pagmo " + a.description});
     return v;
 }
 
@@ -58,6 +60,8 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
         } catch (const InputError& e) {
             throw e.field() == "optimizer" ? e : e.renamed(o.path_of(e.field().c_str()));
         }
+    } else if (name.rfind("pagmo:", 0) == 0) {
+        opt = std::make_unique<PagmoOptimizer>(pagmo_settings_from_json(name.substr(6), o));
     } else {
         throw InputError("optimizer", "unknown optimizer \"" + name + "\" (droptort optimizers lists them)");
     }
