@@ -4,6 +4,6 @@ find_package(NLopt CONFIG REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/
 # pagmo2 (libpagmo-dev): population-based optimizers; its headers pull in Boost.
 find_package(Pagmo CONFIG REQUIRED)
 add_library(droptort_search STATIC
-  eval_record.cpp evaluator.cpp local_search.cpp nlopt_optimizer.cpp pagmo_optimizer.cpp pagmo_problem.cpp
+  eval_record.cpp evaluator.cpp local_search.cpp multi_start.cpp nlopt_optimizer.cpp pagmo_optimizer.cpp pagmo_problem.cpp
   random_search.cpp registry.cpp)
 target_link_libraries(droptort_search PUBLIC droptort_objectives PRIVATE NLopt::nlopt_cxx Pagmo::pagmo)

@@ -1,13 +1,13 @@
 #include "search/nlopt_optimizer.hpp"
 
 #include <nlopt.hpp>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <exception>
 
 #include "core/input_error.hpp"
 #include "core/random_stream.hpp"
+#include "search/multi_start.hpp"
 
 namespace droptort {
 
@@ -141,13 +141,8 @@ nlohmann::json NloptOptimizer::settings() const {
 void NloptOptimizer::run(Evaluator& ev, std::uint64_t seed) {
     const SearchSpace& space = ev.space();
     const unsigned n = static_cast<unsigned>(space.size());
-    const long share = std::max(1L, ev.remaining() / s_.starts);
-    std::vector<Evaluator> children;
-    children.reserve(static_cast<std::size_t>(s_.starts));
-    for (int k = 0; k < s_.starts; ++k) children.push_back(ev.child(k + 1, share));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(s_.starts));
-    tbb::parallel_for(0, s_.starts, [&](int k) {
-        Evaluator& child = children[static_cast<std::size_t>(k)];
+    run_multi_start(ev, s_.starts, [&](Evaluator& child, int k) {
+        std::exception_ptr error;
         RandomStream rng(seed, 0x6e6c6f7074ull + static_cast<std::uint64_t>(k));
         auto perturbed = [&](std::vector<double> x) {
             for (std::size_t c = 0; c < n; ++c)
@@ -185,16 +180,14 @@ void NloptOptimizer::run(Evaluator& ev, std::uint64_t seed) {
             } catch (const std::exception&) {
                 // Invalid arguments or a failure that was not ours: report it unless the run
                 // had simply reached its budget.
-                if (!run.budget_stop && !run.error) errors[static_cast<std::size_t>(k)] = std::current_exception();
+                if (!run.budget_stop && !run.error) error = std::current_exception();
             }
-            if (run.error) errors[static_cast<std::size_t>(k)] = run.error;
-            if (errors[static_cast<std::size_t>(k)] || child.count() == before) break;
+            if (run.error) error = run.error;
+            if (error || child.count() == before) break;
             x = perturbed(child.best() ? child.best()->layout : space.start);
         }
+        if (error) std::rethrow_exception(error);
     });
-    for (Evaluator& c : children) ev.absorb(c);
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace droptort

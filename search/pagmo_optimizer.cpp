@@ -16,7 +16,6 @@
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +23,7 @@
 
 #include "core/input_error.hpp"
 #include "core/random_stream.hpp"
+#include "search/multi_start.hpp"
 #include "search/pagmo_problem.hpp"
 
 namespace droptort {
@@ -307,27 +307,8 @@ void PagmoOptimizer::run_island(Evaluator& ev, std::uint64_t seed, int island) c
 }
 
 void PagmoOptimizer::run(Evaluator& ev, std::uint64_t seed) {
-    if (s_.islands == 1) {
-        run_island(ev, seed, 0);
-        return;
-    }
-    // Independent populations on TBB threads, each with its own evaluator and an equal share;
-    // absorbed in island order, so results do not depend on the thread count.
-    const long share = std::max(1L, ev.remaining() / s_.islands);
-    std::vector<Evaluator> children;
-    children.reserve(static_cast<std::size_t>(s_.islands));
-    for (int k = 0; k < s_.islands; ++k) children.push_back(ev.child(k + 1, share));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(s_.islands));
-    tbb::parallel_for(0, s_.islands, [&](int k) {
-        try {
-            run_island(children[static_cast<std::size_t>(k)], seed, k);
-        } catch (...) {
-            errors[static_cast<std::size_t>(k)] = std::current_exception();
-        }
-    });
-    for (Evaluator& c : children) ev.absorb(c);
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
+    if (s_.islands == 1) run_island(ev, seed, 0);  // no child: the trace streams as it goes
+    else run_multi_start(ev, s_.islands, [&](Evaluator& child, int k) { run_island(child, seed, k); });
 }
 
 }  // namespace droptort

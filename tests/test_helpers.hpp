@@ -4,6 +4,7 @@
 
 #include "core/media_generators.hpp"
 #include "core/medium.hpp"
+#include "objectives/tortuosity_objective.hpp"
 
 namespace droptort::test {
 
@@ -22,6 +23,13 @@ inline Medium random_medium(double porosity, std::uint64_t seed, double radius =
     s.radius = radius;
     s.overlapping = overlapping;
     return generate_medium(s);
+}
+
+// The paper's objective: T of the one droplet from the middle start.
+inline ObjectiveSettings single_objective() {
+    ObjectiveSettings s;
+    s.kind = "single";
+    return s;
 }
 
 }  // namespace droptort::test

@@ -17,15 +17,10 @@
 #include "search/evaluator.hpp"
 #include "search/optimizer.hpp"
 #include "search/pagmo_optimizer.hpp"
+#include "test_helpers.hpp"
 
 namespace droptort {
 namespace {
-
-ObjectiveSettings single() {
-    ObjectiveSettings s;
-    s.kind = "single";
-    return s;
-}
 
 // 12 grains, 24 coordinates, the fast single objective.
 Medium small_medium() {
@@ -85,7 +80,7 @@ PagmoRun run_pagmo(const Objective& obj, const std::string& name, long evaluatio
 }
 
 TEST(Pagmo, EveryAlgorithmSpendsExactlyItsBudgetAndKeepsTheBest) {
-    const TortuosityObjective obj(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective obj(small_medium(), SimParams{}, test::single_objective(), 1);
     const auto names = optimizer_list();
     int listed = 0;
     for (const OptimizerInfo& o : names) listed += o.name.rfind("pagmo:", 0) == 0;
@@ -109,7 +104,7 @@ TEST(Pagmo, EveryAlgorithmSpendsExactlyItsBudgetAndKeepsTheBest) {
 }
 
 TEST(Pagmo, SeedsGiveIdenticalResultsForOneAndTwoThreads) {
-    const TortuosityObjective obj(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective obj(small_medium(), SimParams{}, test::single_objective(), 1);
     std::vector<std::pair<std::string, nlohmann::json>> cases;
     for (const PagmoAlgorithmInfo& a : pagmo_algorithms()) cases.push_back({"pagmo:" + a.name, nlohmann::json::object()});
     cases.push_back({"pagmo:sade", {{"islands", 3}}});
@@ -143,7 +138,7 @@ TEST(Pagmo, FlatPopulationDoesNotEndTheRunAndEveryCandidateIsNew) {
     // stop CMA-ES, xNES and DE at generation 1. Ours default to 0, and a run that stops
     // anyway (explicit tolerances, or annealing's fixed count) restarts: the budget is spent
     // on distinct candidates, never by re-evaluating one point.
-    const TortuosityObjective inner(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective inner(small_medium(), SimParams{}, test::single_objective(), 1);
     const std::vector<std::pair<std::string, nlohmann::json>> cases = {
         {"pagmo:cmaes", {}}, {"pagmo:xnes", {}}, {"pagmo:de", {}}, {"pagmo:sade", {}},
         {"pagmo:cmaes", {{"ftol", 1e-6}, {"xtol", 1e-6}}}, {"pagmo:de", {{"ftol", 1e-6}}},
@@ -160,7 +155,7 @@ TEST(Pagmo, FlatPopulationDoesNotEndTheRunAndEveryCandidateIsNew) {
 }
 
 TEST(Pagmo, CmaesSigma0IsAFractionOfTheBoxWidth) {
-    const TortuosityObjective inner(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective inner(small_medium(), SimParams{}, test::single_objective(), 1);
     const SearchSpace& sp = inner.space();
     for (double sigma0 : {0.005, 0.05}) {
         const Recording flat(inner, true);
@@ -183,7 +178,7 @@ TEST(Pagmo, CmaesSigma0IsAFractionOfTheBoxWidth) {
 }
 
 TEST(Pagmo, SamplesOutsideTheBoxAreClippedOrLeftToTheObjective) {
-    const TortuosityObjective inner(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective inner(small_medium(), SimParams{}, test::single_objective(), 1);
     const SearchSpace& sp = inner.space();
     auto outside = [&](const Recording& r) {
         int n = 0;
@@ -202,7 +197,7 @@ TEST(Pagmo, SamplesOutsideTheBoxAreClippedOrLeftToTheObjective) {
 }
 
 TEST(Pagmo, InitialPopulationIsTheStartPerturbedOrUniform) {
-    const TortuosityObjective inner(small_medium(), SimParams{}, single(), 1);
+    const TortuosityObjective inner(small_medium(), SimParams{}, test::single_objective(), 1);
     const SearchSpace& sp = inner.space();
     auto max_dev = [&](const Recording& r, std::size_t from, std::size_t to) {
         double m = 0.0;

@@ -19,12 +19,6 @@
 namespace droptort {
 namespace {
 
-ObjectiveSettings single() {
-    ObjectiveSettings s;
-    s.kind = "single";
-    return s;
-}
-
 struct SearchRun {
     long count;
     std::vector<EvalRecord> trace;
@@ -46,7 +40,7 @@ SearchRun run_search(const Objective& obj, const std::string& optimizer, long ev
 }
 
 TEST(Evaluator, BatchPastTheBudgetIsNotEvaluated) {
-    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, single(), 1);
+    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, test::single_objective(), 1);
     Budget b;
     b.max_evaluations = 3;
     Evaluator ev(obj, b);
@@ -61,7 +55,7 @@ TEST(Evaluator, BatchPastTheBudgetIsNotEvaluated) {
 }
 
 TEST(Evaluator, ReplayServesRecordsAndRejectsADifferentSearch) {
-    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, single(), 1);
+    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, test::single_objective(), 1);
     Budget b;
     b.max_evaluations = 10;
     std::vector<EvalRecord> recs;
@@ -123,7 +117,7 @@ TEST(Nlopt, EveryAlgorithmRunsAndStopsAtItsBudget) {
     MediumSpec spec;
     spec.grain_count = 12;
     spec.seed = 4;
-    const TortuosityObjective obj(generate_medium(spec), SimParams{}, single(), 1);
+    const TortuosityObjective obj(generate_medium(spec), SimParams{}, test::single_objective(), 1);
     for (const NloptAlgorithmInfo& a : nlopt_algorithms()) {
         const SearchRun r = run_search(obj, "nlopt:" + a.name, 40);
         EXPECT_EQ(r.count, 40) << a.name;
@@ -133,7 +127,7 @@ TEST(Nlopt, EveryAlgorithmRunsAndStopsAtItsBudget) {
 }
 
 TEST(Nlopt, MultiStartIsDeterministicAcrossThreads) {
-    const TortuosityObjective obj(test::random_medium(0.8, 5), SimParams{}, single(), 1);
+    const TortuosityObjective obj(test::random_medium(0.8, 5), SimParams{}, test::single_objective(), 1);
     const nlohmann::json s = {{"starts", 3}};
     SearchRun one, two;
     {
@@ -154,7 +148,7 @@ TEST(Nlopt, MultiStartIsDeterministicAcrossThreads) {
 
 TEST(Constraints, BestLayoutKeepsThePorosityWithinTolerance) {
     const Medium start = test::random_medium(0.7, 6);
-    ObjectiveSettings s = single();
+    ObjectiveSettings s = test::single_objective();
     s.porosity_tolerance = 0.01;
     const TortuosityObjective obj(start, SimParams{}, s, 1);
     for (const char* opt : {"random-search", "nlopt:LN_COBYLA", "local-search"}) {
@@ -173,7 +167,7 @@ TEST(Objective, StuckIsNeverAnImprovementAndRobustCountsStuckAsZero) {
     std::vector<Grain> floor;
     for (int i = 0; i < 20; ++i) floor.push_back({0.05 * i, 0.5, 0.04});
     const Medium closed = test::medium_of(floor);
-    const TortuosityObjective s(closed, SimParams{}, single(), 1);
+    const TortuosityObjective s(closed, SimParams{}, test::single_objective(), 1);
     const Evaluation e = s.evaluate(s.space().start);
     EXPECT_EQ(e.status, "stuck");
     EXPECT_FALSE(e.feasible);
@@ -209,7 +203,7 @@ TEST(Robustness, HeldOutReportHasEveryLevel) {
 
 TEST(Subspace, OnlyTheChosenGrainsMove) {
     const Medium m = test::random_medium(0.7, 1);
-    const TortuosityObjective full(m, SimParams{}, single(), 1);
+    const TortuosityObjective full(m, SimParams{}, test::single_objective(), 1);
     const SubspaceObjective sub(full, {2, 5});
     ASSERT_EQ(sub.space().size(), 4u);
     std::vector<double> x = sub.space().start;

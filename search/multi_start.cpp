@@ -1,0 +1,29 @@
+#include "search/multi_start.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <exception>
+#include <vector>
+
+namespace droptort {
+
+void run_multi_start(Evaluator& ev, int runs, const std::function<void(Evaluator& child, int k)>& body) {
+    const long share = std::max(1L, ev.remaining() / runs);
+    std::vector<Evaluator> children;
+    children.reserve(static_cast<std::size_t>(runs));
+    for (int k = 0; k < runs; ++k) children.push_back(ev.child(k + 1, share));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(runs));
+    tbb::parallel_for(0, runs, [&](int k) {
+        try {
+            body(children[static_cast<std::size_t>(k)], k);
+        } catch (...) {
+            errors[static_cast<std::size_t>(k)] = std::current_exception();
+        }
+    });
+    for (Evaluator& c : children) ev.absorb(c);
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
+}  // namespace droptort
