@@ -1,6 +1,7 @@
 #include "search/multi_start.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <exception>
@@ -16,7 +17,9 @@ void run_multi_start(Evaluator& ev, int runs, const std::function<void(Evaluator
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(runs));
     tbb::parallel_for(0, runs, [&](int k) {
         try {
-            body(children[static_cast<std::size_t>(k)], k);
+            // Isolated: while this run waits inside its own parallel batches, its thread must
+            // not pick up another run, whose NLopt seeding (per thread) would change this one's.
+            tbb::this_task_arena::isolate([&] { body(children[static_cast<std::size_t>(k)], k); });
         } catch (...) {
             errors[static_cast<std::size_t>(k)] = std::current_exception();
         }
