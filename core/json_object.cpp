@@ -35,7 +35,8 @@ long json_integer(const nlohmann::json& v, const std::string& path, long lo, lon
     const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (v.is_number_unsigned()) {
         const auto u = v.get<std::uint64_t>();
-        if (u > static_cast<std::uint64_t>(hi)) throw InputError(path, "must be " + range);
+        if (u > static_cast<std::uint64_t>(hi) || (lo > 0 && u < static_cast<std::uint64_t>(lo)))
+            throw InputError(path, "must be " + range + " (got " + std::to_string(u) + ")");
         return static_cast<long>(u);
     }
     if (!v.is_number_integer())

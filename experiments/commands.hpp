@@ -20,6 +20,7 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 Command add_search_command(CLI::App& app, const GlobalOptions& global);
 Command add_optimizers_command(CLI::App& app, const GlobalOptions& global);
 Command add_sweep_command(CLI::App& app, const GlobalOptions& global);
+Command add_compare_command(CLI::App& app, const GlobalOptions& global);
 
 std::string version_string();
 

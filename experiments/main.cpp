@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
         {"search", add_search_command(app, global)},
         {"optimizers", add_optimizers_command(app, global)},
         {"sweep", add_sweep_command(app, global)},
+        {"compare", add_compare_command(app, global)},
     };
     for (auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
         sub->fallthrough();  // global flags are accepted after the subcommand too

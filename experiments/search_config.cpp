@@ -31,9 +31,7 @@ ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const st
     return s;
 }
 
-namespace {
-
-nlohmann::json objective_to_json(const ObjectiveSettings& s) {
+nlohmann::json objective_settings_to_json(const ObjectiveSettings& s) {
     nlohmann::json j = {{"kind", s.kind},
                         {"starts", s.starts},
                         {"jitter", s.jitter},
@@ -45,8 +43,6 @@ nlohmann::json objective_to_json(const ObjectiveSettings& s) {
     if (!s.offsets.empty()) j["offsets"] = s.offsets;
     return j;
 }
-
-}  // namespace
 
 SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
@@ -100,7 +96,7 @@ nlohmann::json search_config_to_json(const SearchConfig& c) {
     nlohmann::json j = {{"schema", kSearchSchema},
                         {"medium", c.medium},
                         {"params", params_to_json(c.params)},
-                        {"objective", objective_to_json(c.objective)},
+                        {"objective", objective_settings_to_json(c.objective)},
                         {"optimizer", c.optimizer},
                         {"optimizer_settings", c.optimizer_settings},
                         {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},

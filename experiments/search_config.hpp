@@ -37,6 +37,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
 nlohmann::json search_config_to_json(const SearchConfig& c);
 // The "objective" section alone (also stored in a best.json); validated.
 ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path);
+nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
 // The embedded default medium: overlapping discs, r = 0.05, target porosity 0.7, seed 1.
 Medium default_medium();
 // The config's medium (file paths relative to the working directory).
