@@ -9,6 +9,7 @@
 #include "core/json_object.hpp"
 #include "experiments/search_config.hpp"
 #include "experiments/statistics.hpp"
+#include "experiments/sweep.hpp"
 #include "objectives/search_space.hpp"
 #include "objectives/tortuosity_objective.hpp"
 #include "search/evaluator.hpp"
@@ -20,8 +21,12 @@ namespace {
 
 using nlohmann::json;
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double num_of(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
+json num(double v) {
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
+double num_of(const json& j) {
+    return j.is_null() ? NAN : j.get<double>();
+}
 
 // Doubles in CSV: the shortest text is not needed, exactness is (%.17g reads back).
 std::string g17(double v) {
@@ -37,8 +42,9 @@ std::string csv_quoted(const std::string& s) {
 }
 
 json describe_json(const stats::Describe& d) {
-    return {{"n", d.n},         {"mean", num(d.mean)}, {"se", num(d.se)},   {"median", num(d.median)},
-            {"q1", num(d.q1)},  {"q3", num(d.q3)},     {"min", num(d.min)}, {"max", num(d.max)}};
+    return {
+        {"n", d.n},        {"mean", num(d.mean)}, {"se", num(d.se)},   {"median", num(d.median)},
+        {"q1", num(d.q1)}, {"q3", num(d.q3)},     {"min", num(d.min)}, {"max", num(d.max)}};
 }
 
 std::string fixed(double v, int digits = 4) {
@@ -101,8 +107,13 @@ std::vector<RunKey> compare_runs(const CompareConfig& c) {
     for (int o = 0; o < static_cast<int>(c.objectives.size()); ++o)
         for (int a = 0; a < static_cast<int>(c.optimizers.size()); ++a)
             for (int i = 0; i < c.instances; ++i)
-                for (int s = 0; s < static_cast<int>(c.seeds.size()); ++s) v.push_back({id++, o, a, i, s});
+                for (int s = 0; s < static_cast<int>(c.seeds.size()); ++s)
+                    v.push_back({id++, o, a, i, s});
     return v;
+}
+
+std::uint64_t search_seed(const CompareConfig& c, const RunKey& k) {
+    return medium_seed(c.seeds[static_cast<std::size_t>(k.seed_index)], k.instance, 0);
 }
 
 std::vector<Medium> compare_instances(const CompareConfig& c) {
@@ -115,11 +126,11 @@ std::vector<Medium> compare_instances(const CompareConfig& c) {
     return v;
 }
 
-RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& instances, const RunKey& k,
-                          Progress* progress) {
+RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& instances,
+                          const RunKey& k, Progress* progress) {
     const CompareObjective& ob = c.objectives[static_cast<std::size_t>(k.objective)];
     const CompareOptimizer& oa = c.optimizers[static_cast<std::size_t>(k.optimizer)];
-    const std::uint64_t seed = c.seeds[static_cast<std::size_t>(k.seed_index)];
+    const std::uint64_t seed = search_seed(c, k);
     const Medium& start = instances[static_cast<std::size_t>(k.instance)];
     const TortuosityObjective objective(start, c.params, ob.settings, seed);
     const auto optimizer = make_optimizer(oa.name, oa.settings);
@@ -168,12 +179,14 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
 
 json run_to_json(const CompareConfig& c, const RunKey& k, const RunResult& r) {
     json trace = json::array();
-    for (const TracePoint& p : r.trace) trace.push_back({p.evaluation, p.wall, num(p.value), num(p.best), p.feasible, p.status});
+    for (const TracePoint& p : r.trace)
+        trace.push_back({p.evaluation, p.wall, num(p.value), num(p.best), p.feasible, p.status});
     return {{"run", r.run},
             {"objective", c.objectives[static_cast<std::size_t>(k.objective)].label},
             {"optimizer", c.optimizers[static_cast<std::size_t>(k.optimizer)].label},
             {"instance", k.instance},
             {"seed", c.seeds[static_cast<std::size_t>(k.seed_index)]},
+            {"search_seed", search_seed(c, k)},
             {"evaluations", r.evaluations},
             {"stop_reason", r.stop_reason},
             {"start_value", num(r.start_value)},
@@ -200,6 +213,7 @@ RunResult run_from_json(const json& j, const std::string& where) {
     o.get("optimizer", label);
     o.get("instance", instance);
     o.get("seed", seed);
+    o.get("search_seed", seed);
     o.get("evaluations", r.evaluations);
     o.get("stop_reason", r.stop_reason);
     auto d = [&](const char* key) { return num_of(o.need(key)); };
@@ -227,8 +241,8 @@ RunResult run_from_json(const json& j, const std::string& where) {
     o.get("wall_seconds", r.wall_seconds);
     r.best_layout = o.need("layout").get<std::vector<double>>();
     for (const json& p : o.need("trace"))
-        r.trace.push_back({p.at(0).get<long>(), p.at(1).get<double>(), num_of(p.at(2)), num_of(p.at(3)),
-                           p.at(4).get<bool>(), p.at(5).get<std::string>()});
+        r.trace.push_back({p.at(0).get<long>(), p.at(1).get<double>(), num_of(p.at(2)),
+                           num_of(p.at(3)), p.at(4).get<bool>(), p.at(5).get<std::string>()});
     o.finish();
     return r;
 }
@@ -237,13 +251,22 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
     const std::vector<RunKey> keys = compare_runs(c);
     const std::vector<long> grid = curve_grid(c.evaluations);
     CompareOutputs out;
+    // Every optimizer's settings with the registry's defaults filled in.
+    std::vector<json> resolved;
+    for (const CompareOptimizer& oa : c.optimizers)
+        resolved.push_back(make_optimizer(oa.name, oa.settings)->settings());
 
     // Raw data: traces and one row per run.
     std::ostringstream traces, runs;
-    traces << "# droptort compare traces: per run, evaluation 1, every evaluation that raised the best so far, "
+    traces << "# droptort compare traces: per run, evaluation 1, every evaluation that raised the "
+              "best so far, "
               "and the last one (the best so far is constant in between)\n"
-              "run,objective,optimizer,settings,instance,seed,evaluation,wall_seconds,value,best_so_far,feasible,status\n";
-    runs << "run,objective,optimizer,name,settings,instance,seed,evaluations,stop_reason,start_value,best_value,"
+              "run,objective,optimizer,settings,instance,seed,search_seed,evaluation,wall_seconds,"
+              "value,best_"
+              "so_far,feasible,status\n";
+    runs << "run,objective,optimizer,name,settings,instance,seed,search_seed,evaluations,stop_"
+            "reason,start_"
+            "value,best_value,"
             "best_evaluation,best_tortuosity,best_porosity,best_stuck_fraction,heldout";
     for (double e : c.held_out.epsilons) {
         char name[40];
@@ -254,20 +277,27 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
     for (const RunKey& k : keys) {
         const RunResult& r = results[static_cast<std::size_t>(k.run)];
         const CompareOptimizer& oa = c.optimizers[static_cast<std::size_t>(k.optimizer)];
-        const std::string head = std::to_string(k.run) + "," + c.objectives[static_cast<std::size_t>(k.objective)].label +
-                                 "," + oa.label + ",";
-        const std::string settings = csv_quoted(oa.settings.dump());
-        const std::string where = std::to_string(k.instance) + "," + std::to_string(c.seeds[static_cast<std::size_t>(k.seed_index)]);
+        const std::string head = std::to_string(k.run) + "," +
+                                 c.objectives[static_cast<std::size_t>(k.objective)].label + "," +
+                                 oa.label + ",";
+        const std::string settings =
+            csv_quoted(resolved[static_cast<std::size_t>(k.optimizer)].dump());
+        const std::string where = std::to_string(k.instance) + "," +
+                                  std::to_string(c.seeds[static_cast<std::size_t>(k.seed_index)]) +
+                                  "," + std::to_string(search_seed(c, k));
         for (const TracePoint& p : r.trace) {
             char w[32];
             std::snprintf(w, sizeof w, "%.3f", p.wall);
-            traces << head << settings << ',' << where << ',' << p.evaluation << ',' << w << ',' << g17(p.value) << ','
-                   << g17(p.best) << ',' << (p.feasible ? 1 : 0) << ',' << p.status << '\n';
+            traces << head << settings << ',' << where << ',' << p.evaluation << ',' << w << ','
+                   << g17(p.value) << ',' << g17(p.best) << ',' << (p.feasible ? 1 : 0) << ','
+                   << p.status << '\n';
         }
-        runs << head << oa.name << ',' << settings << ',' << where << ',' << r.evaluations << ',' << r.stop_reason << ','
-             << g17(r.start_value) << ',' << g17(r.best_value) << ',' << r.best_evaluation << ',' << g17(r.best_tortuosity)
-             << ',' << g17(r.best_porosity) << ',' << g17(r.best_stuck_fraction) << ',' << g17(r.headline);
-        for (const RobustnessLevel& l : r.held_out) runs << ',' << g17(l.mean) << ',' << g17(l.stuck_fraction);
+        runs << head << oa.name << ',' << settings << ',' << where << ',' << r.evaluations << ','
+             << r.stop_reason << ',' << g17(r.start_value) << ',' << g17(r.best_value) << ','
+             << r.best_evaluation << ',' << g17(r.best_tortuosity) << ',' << g17(r.best_porosity)
+             << ',' << g17(r.best_stuck_fraction) << ',' << g17(r.headline);
+        for (const RobustnessLevel& l : r.held_out)
+            runs << ',' << g17(l.mean) << ',' << g17(l.stuck_fraction);
         char w[32];
         std::snprintf(w, sizeof w, "%.3f", r.wall_seconds);
         runs << ',' << w << '\n';
@@ -279,11 +309,15 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
     curves << "objective,optimizer,evaluation,runs,median,q1,q3\n";
     ecdf_csv << "objective,optimizer,evaluation,fraction\n";
     md << "# droptort compare\n\n"
-       << c.optimizers.size() << " optimizers x " << c.objectives.size() << " objectives x " << c.instances
-       << " instances x " << c.seeds.size() << " seeds, " << c.evaluations << " evaluations per run. "
-       << "Held-out metric: mean T over " << c.held_out.starts << " fresh starts at ε = " << g17(c.headline_epsilon)
-       << " (stuck counted as 0) of each run's best layout. p: two-sided Mann-Whitney U of the held-out metric "
-       << "against `" << c.reference << "`, Holm-corrected within each objective. ERT: expected evaluations to "
+       << c.optimizers.size() << " optimizers x " << c.objectives.size() << " objectives x "
+       << c.instances << " instances x " << c.seeds.size() << " seeds, " << c.evaluations
+       << " evaluations per run. "
+       << "Held-out metric: mean T over " << c.held_out.starts
+       << " fresh starts at ε = " << g17(c.headline_epsilon)
+       << " (stuck counted as 0) of each run's best layout. p: two-sided Mann-Whitney U of the "
+          "held-out metric "
+       << "against `" << c.reference
+       << "`, Holm-corrected within each objective. ERT: expected evaluations to "
        << "reach the target (COCO).\n";
 
     json objectives = json::array();
@@ -293,7 +327,8 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
         std::vector<double> finals;
         for (const RunKey& k : keys)
             if (k.objective == o) {
-                by_opt[static_cast<std::size_t>(k.optimizer)].push_back(&results[static_cast<std::size_t>(k.run)]);
+                by_opt[static_cast<std::size_t>(k.optimizer)].push_back(
+                    &results[static_cast<std::size_t>(k.run)]);
                 finals.push_back(results[static_cast<std::size_t>(k.run)].best_value);
             }
         // Targets: given, or the deciles of every run's final best value of this objective.
@@ -303,7 +338,8 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
             std::vector<double> v;
             for (double f : finals)
                 if (std::isfinite(f)) v.push_back(f);
-            for (int q = 1; q <= 9 && !v.empty(); ++q) targets.push_back(stats::quantile(v, q / 10.0));
+            for (int q = 1; q <= 9 && !v.empty(); ++q)
+                targets.push_back(stats::quantile(v, q / 10.0));
             targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
         }
 
@@ -324,11 +360,13 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
             }
         const std::vector<double> holm = stats::holm(ps);
         std::vector<double> medians;
-        for (std::size_t a = 0; a < c.optimizers.size(); ++a) medians.push_back(stats::describe(headlines(a)).median);
+        for (std::size_t a = 0; a < c.optimizers.size(); ++a)
+            medians.push_back(stats::describe(headlines(a)).median);
         std::vector<std::size_t> order(c.optimizers.size());
         std::iota(order.begin(), order.end(), 0);
         std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-            const double mx = std::isnan(medians[x]) ? -INFINITY : medians[x], my = std::isnan(medians[y]) ? -INFINITY : medians[y];
+            const double mx = std::isnan(medians[x]) ? -INFINITY : medians[x],
+                         my = std::isnan(medians[y]) ? -INFINITY : medians[y];
             return mx > my;
         });
         std::vector<int> rank(c.optimizers.size());
@@ -351,7 +389,8 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
             for (std::size_t l = 0; l < c.held_out.epsilons.size(); ++l) {
                 std::vector<double> m;
                 for (const RunResult* r : rs) m.push_back(r->held_out.at(l).mean);
-                by_eps.push_back({{"epsilon", c.held_out.epsilons[l]}, {"mean_t", describe_json(stats::describe(m))}});
+                by_eps.push_back({{"epsilon", c.held_out.epsilons[l]},
+                                  {"mean_t", describe_json(stats::describe(m))}});
             }
             json tj = json::array();
             std::vector<long> pairs;
@@ -359,20 +398,25 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
             for (double t : targets) {
                 std::vector<stats::TargetHit> hits;
                 for (const RunResult* r : rs) {
-                    hits.push_back({stats::first_hit(trace_evaluations(*r), trace_bests(*r), t), r->evaluations});
+                    hits.push_back({stats::first_hit(trace_evaluations(*r), trace_bests(*r), t),
+                                    r->evaluations});
                     pairs.push_back(hits.back().hit);
                 }
                 long succ = 0;
                 for (const auto& h : hits) succ += h.hit > 0;
                 const double e = stats::ert(hits);
-                tj.push_back({{"target", t}, {"successes", succ}, {"runs", hits.size()},
-                              {"success_rate", hits.empty() ? 0.0 : static_cast<double>(succ) / hits.size()},
-                              {"ert", num(e)}});
-                ert_cells += " | " + fixed(e, 0) + " (" + std::to_string(succ) + "/" + std::to_string(hits.size()) + ")";
+                tj.push_back(
+                    {{"target", t},
+                     {"successes", succ},
+                     {"runs", hits.size()},
+                     {"success_rate", hits.empty() ? 0.0 : static_cast<double>(succ) / hits.size()},
+                     {"ert", num(e)}});
+                ert_cells += " | " + fixed(e, 0) + " (" + std::to_string(succ) + "/" +
+                             std::to_string(hits.size()) + ")";
             }
             json row = {{"optimizer", oa.label},
                         {"name", oa.name},
-                        {"settings", oa.settings},
+                        {"settings", resolved[a]},
                         {"runs", rs.size()},
                         {"rank", rank[a]},
                         {"held_out", describe_json(held)},
@@ -385,17 +429,23 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
             if (a != ref) {
                 const stats::MannWhitney& m = tests[a];
                 const double n12 = static_cast<double>(rs.size() * by_opt[ref].size());
-                row["versus_reference"] = {{"reference", c.reference}, {"u", m.u}, {"z", m.z}, {"p", m.p},
-                                           {"p_holm", holm[holm_i]}, {"exact", m.exact},
+                row["versus_reference"] = {{"reference", c.reference},
+                                           {"u", m.u},
+                                           {"z", m.z},
+                                           {"p", m.p},
+                                           {"p_holm", holm[holm_i]},
+                                           {"exact", m.exact},
                                            {"a12", n12 > 0 ? m.u / n12 : NAN}};
                 p_cells = " | " + pvalue(m.p) + " | " + pvalue(holm[holm_i]);
                 ++holm_i;
             }
             per.push_back(row);
-            md_rows[a] = "| " + std::to_string(rank[a]) + " | " + oa.label + " | " + std::to_string(rs.size()) + " | " +
-                         fixed(held.median) + " [" + fixed(held.q1) + ", " + fixed(held.q3) + "] | " + fixed(held.mean) +
-                         " ± " + fixed(held.se) + " | " + fixed(best.median) + " [" + fixed(best.q1) + ", " +
-                         fixed(best.q3) + "]" + p_cells + " | " + fixed(stats::describe(wall).median, 1) + " |";
+            md_rows[a] = "| " + std::to_string(rank[a]) + " | " + oa.label + " | " +
+                         std::to_string(rs.size()) + " | " + fixed(held.median) + " [" +
+                         fixed(held.q1) + ", " + fixed(held.q3) + "] | " + fixed(held.mean) +
+                         " ± " + fixed(held.se) + " | " + fixed(best.median) + " [" +
+                         fixed(best.q1) + ", " + fixed(best.q3) + "]" + p_cells + " | " +
+                         fixed(stats::describe(wall).median, 1) + " |";
             md_ert[a] = "| " + oa.label + ert_cells + " |";
 
             // Curves: median and IQR of the best so far; ECDF of the (run, target) pairs.
@@ -403,13 +453,14 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
                 std::vector<double> v;
                 for (const RunResult* r : rs) v.push_back(best_at(*r, e));
                 const stats::Describe d = stats::describe(v);
-                curves << ob.label << ',' << oa.label << ',' << e << ',' << d.n << ',' << g17(d.median) << ','
-                       << g17(d.q1) << ',' << g17(d.q3) << '\n';
+                curves << ob.label << ',' << oa.label << ',' << e << ',' << d.n << ','
+                       << g17(d.median) << ',' << g17(d.q1) << ',' << g17(d.q3) << '\n';
             }
             if (!pairs.empty()) {
                 const std::vector<double> f = stats::ecdf(pairs, grid);
                 for (std::size_t i = 0; i < grid.size(); ++i)
-                    ecdf_csv << ob.label << ',' << oa.label << ',' << grid[i] << ',' << g17(f[i]) << '\n';
+                    ecdf_csv << ob.label << ',' << oa.label << ',' << grid[i] << ',' << g17(f[i])
+                             << '\n';
             }
         }
         for (std::size_t i : order) ranking.push_back(c.optimizers[i].label);
@@ -422,25 +473,30 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
                               {"optimizers", per}});
 
         md << "\n## Objective `" << ob.label << "`\n\n"
-           << "| rank | optimizer | runs | held-out median [IQR] | held-out mean ± SE | final best median [IQR] | p | "
+           << "| rank | optimizer | runs | held-out median [IQR] | held-out mean ± SE | final best "
+              "median [IQR] | p | "
               "p (Holm) | wall s (median) |\n|---|---|---|---|---|---|---|---|---|\n";
         for (std::size_t i : order) md << md_rows[i] << '\n';
-        md << "\nERT in evaluations (successful runs / runs) per target" << (derived ? " (deciles of all final bests)" : "")
-           << ":\n\n| optimizer";
+        md << "\nERT in evaluations (successful runs / runs) per target"
+           << (derived ? " (deciles of all final bests)" : "") << ":\n\n| optimizer";
         for (double t : targets) md << " | " << fixed(t);
         md << " |\n|---";
         for (std::size_t i = 0; i < targets.size(); ++i) md << "|---";
         md << "|\n";
         for (std::size_t i : order) md << md_ert[i] << '\n';
     }
-    out.summary = {{"schema", "droptort.compare-summary/1"},
-                   {"config", compare_config_to_json(c)},
-                   {"runs", results.size()},
-                   {"headline", {{"metric", "held-out mean T, stuck as 0"}, {"epsilon", c.headline_epsilon},
-                                 {"starts", c.held_out.starts}}},
-                   {"test", "two-sided Mann-Whitney U against the reference (exact for n <= 8 without ties, else "
-                            "normal with tie and continuity correction), Holm-Bonferroni within each objective"},
-                   {"objectives", objectives}};
+    out.summary = {
+        {"schema", "droptort.compare-summary/1"},
+        {"config", compare_config_to_json(c)},
+        {"runs", results.size()},
+        {"headline",
+         {{"metric", "held-out mean T, stuck as 0"},
+          {"epsilon", c.headline_epsilon},
+          {"starts", c.held_out.starts}}},
+        {"test",
+         "two-sided Mann-Whitney U against the reference (exact for n <= 8 without ties, else "
+         "normal with tie and continuity correction), Holm-Bonferroni within each objective"},
+        {"objectives", objectives}};
     out.markdown = md.str();
     out.curves_csv = curves.str();
     out.ecdf_csv = ecdf_csv.str();

@@ -21,6 +21,11 @@ struct RunKey {
 };
 std::vector<RunKey> compare_runs(const CompareConfig& c);
 std::vector<Medium> compare_instances(const CompareConfig& c);
+// The seed a run searches with (objective offsets, optimizer, held-out starts): mixed from
+// the config's seed and the instance, so that no two runs of an optimizer share a random
+// stream (random search draws layouts that do not depend on the instance's start), while
+// every optimizer sees the same streams (common random numbers).
+std::uint64_t search_seed(const CompareConfig& c, const RunKey& k);
 
 // A trace row kept: evaluation 1, every evaluation that raised the best so far, the last.
 struct TracePoint {
@@ -34,20 +39,21 @@ struct RunResult {
     int run = 0;
     long evaluations = 0;
     std::string stop_reason;
-    double start_value = 0, best_value = 0, best_tortuosity = 0, best_porosity = 0, best_stuck_fraction = 0;
+    double start_value = 0, best_value = 0, best_tortuosity = 0, best_porosity = 0,
+           best_stuck_fraction = 0;
     long best_evaluation = 0;
     std::vector<double> best_layout;  // in the objective's coordinates
     std::vector<RobustnessLevel> held_out;
-    double headline = 0;              // held-out mean T (stuck as 0) at the headline epsilon
-    double wall_seconds = 0;          // the search; held-out judging excluded
+    double headline = 0;      // held-out mean T (stuck as 0) at the headline epsilon
+    double wall_seconds = 0;  // the search; held-out judging excluded
     std::vector<TracePoint> trace;
 };
 
 // One run: the search exactly as `droptort search --medium <instance> --optimizer <name>
-// --seed <seed>` with the objective's settings would do it, then held-out robustness of its
+// --seed <search seed>` with the objective's settings would do it, then held-out robustness of its
 // best layout with the same seed. 'progress' (optional) counts evaluations.
-RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& instances, const RunKey& k,
-                          Progress* progress);
+RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& instances,
+                          const RunKey& k, Progress* progress);
 
 nlohmann::json run_to_json(const CompareConfig& c, const RunKey& k, const RunResult& r);
 RunResult run_from_json(const nlohmann::json& j, const std::string& where);

@@ -48,30 +48,42 @@ struct CompareFlags {
 }  // namespace
 
 Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
-    auto* cmd = app.add_subcommand("compare", "Compare optimizers: optimizers x objectives x media x seeds, one budget");
+    auto* cmd = app.add_subcommand(
+        "compare", "Compare optimizers: optimizers x objectives x media x seeds, one budget");
     auto f = std::make_shared<CompareFlags>();
-    cmd->add_option("--config", f->config, "Comparison config JSON (droptort.compare/1); optional with --resume");
-    cmd->add_option("--out", f->out, "Output folder (a comparison found there with the same config is continued)")
+    cmd->add_option("--config", f->config,
+                    "Comparison config JSON (droptort.compare/1); optional with --resume");
+    cmd->add_option("--out", f->out,
+                    "Output folder (a comparison found there with the same config is continued)")
         ->required();
-    cmd->add_flag("--resume", f->resume, "Continue the comparison saved in --out (its config.json)");
+    cmd->add_flag("--resume", f->resume,
+                  "Continue the comparison saved in --out (its config.json)");
     return [f, &global]() {
         const fs::path out(f->out);
         const fs::path saved = out / "config.json", ckpt = out / "checkpoint.jsonl";
-        if (f->config.empty() && !f->resume) throw InputError("--config", "is required (or --resume to continue --out)");
+        if (f->config.empty() && !f->resume)
+            throw InputError("--config", "is required (or --resume to continue --out)");
         if (f->resume && !fs::exists(saved))
-            throw InputError("--resume", "no comparison to resume in '" + out.string() + "' (no config.json)");
+            throw InputError("--resume",
+                             "no comparison to resume in '" + out.string() + "' (no config.json)");
         const std::string source = f->config.empty() ? saved.string() : f->config;
-        const CompareConfig c =
-            compare_config_from_json(read_json_file(source, f->config.empty() ? "--resume" : "--config"), source);
+        const CompareConfig c = compare_config_from_json(
+            read_json_file(source, f->config.empty() ? "--resume" : "--config"), source);
         const std::string cfg_text = compare_config_to_json(c).dump(1) + "\n";
         const bool resuming = fs::exists(ckpt);
         if (resuming && (!fs::exists(saved) || read_text_file(saved.string(), "--out") != cfg_text))
-            throw InputError("--out", "'" + out.string() + "' holds a comparison with another config: use another --out");
-        if (f->resume && !resuming && !f->config.empty() && read_text_file(saved.string(), "--out") != cfg_text)
-            throw InputError("--config", "differs from the comparison saved in '" + out.string() + "'");
+            throw InputError(
+                "--out",
+                "'" + out.string() + "' holds a comparison with another config: use another --out");
+        if (f->resume && !resuming && !f->config.empty() &&
+            read_text_file(saved.string(), "--out") != cfg_text)
+            throw InputError("--config",
+                             "differs from the comparison saved in '" + out.string() + "'");
         std::error_code ec;
         fs::create_directories(out / "instances", ec);
-        if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
+        if (ec)
+            throw InputError("--out",
+                             "cannot create folder '" + out.string() + "': " + ec.message());
         c.params.validate();
 
         const std::vector<Medium> instances = compare_instances(c);
@@ -86,11 +98,13 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<char> done(keys.size(), 0);
         const auto lines = read_json_lines_truncating(ckpt);
         if (!lines.empty() && lines.front().value("schema", "") != kCheckpointSchema)
-            throw InputError("--out", "'" + ckpt.string() + "' is not a droptort compare checkpoint");
+            throw InputError("--out",
+                             "'" + ckpt.string() + "' is not a droptort compare checkpoint");
         for (std::size_t n = 1; n < lines.size(); ++n) {
             RunResult r = run_from_json(lines[n], ckpt.string() + ":" + std::to_string(n + 1));
             if (r.run < 0 || r.run >= static_cast<int>(keys.size()))
-                throw InputError("--out", ckpt.string() + ":" + std::to_string(n + 1) + ": run id out of range");
+                throw InputError(
+                    "--out", ckpt.string() + ":" + std::to_string(n + 1) + ": run id out of range");
             done[static_cast<std::size_t>(r.run)] = 1;
             results[static_cast<std::size_t>(r.run)] = std::move(r);
         }
@@ -99,7 +113,8 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
             if (!done[static_cast<std::size_t>(k.run)]) todo.push_back(k);
         const long finished_before = static_cast<long>(keys.size() - todo.size());
         if (!global.quiet && finished_before > 0)
-            std::fprintf(stderr, "compare: resuming, %ld/%zu runs done\n", finished_before, keys.size());
+            std::fprintf(stderr, "compare: resuming, %ld/%zu runs done\n", finished_before,
+                         keys.size());
 
         std::FILE* ck = std::fopen(ckpt.c_str(), "ab");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
@@ -120,36 +135,49 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::thread progress_line([&] {
             if (global.quiet || todo.empty()) return;
             while (!finished) {
-                for (int i = 0; i < 10 && !finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-                const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                for (int i = 0; i < 10 && !finished; ++i)
+                    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                const double el =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 const long n = progress.evaluations.load();
-                const double left = n > 0 ? el * static_cast<double>(total_evals - n) / static_cast<double>(n) : 0.0;
-                std::fprintf(stderr, "\rcompare: %ld/%zu runs, %ld/%ld evaluations, %.0f s, ~%.0f s left%s   ",
-                             runs_done.load(), keys.size(), n, total_evals, el, std::max(0.0, left),
-                             g_interrupted ? " (stopping after the runs in flight)" : "");
+                const double left =
+                    n > 0 ? el * static_cast<double>(total_evals - n) / static_cast<double>(n)
+                          : 0.0;
+                std::fprintf(
+                    stderr,
+                    "\rcompare: %ld/%zu runs, %ld/%ld evaluations, %.0f s, ~%.0f s left%s   ",
+                    runs_done.load(), keys.size(), n, total_evals, el, std::max(0.0, left),
+                    g_interrupted ? " (stopping after the runs in flight)" : "");
             }
             std::fprintf(stderr, "\n");
         });
         std::mutex mu;
         std::exception_ptr failure;
-        try {
-            tbb::parallel_for(std::size_t{0}, todo.size(), std::size_t{1}, [&](std::size_t i) {
-                if (g_interrupted) return;  // Ctrl-C: start nothing new, finish what runs
-                // Isolated: while this run waits inside its own parallel loops, its thread must
-                // not pick up another run (NLopt's generator state is per thread).
-                RunResult r;
-                tbb::this_task_arena::isolate([&] { r = run_compare_one(c, instances, todo[i], &progress); });
-                const std::string line = run_to_json(c, todo[i], r).dump() + "\n";
+        std::atomic<bool> failed{false};
+        tbb::parallel_for(std::size_t{0}, todo.size(), std::size_t{1}, [&](std::size_t i) {
+            if (g_interrupted || failed) return;  // Ctrl-C: start nothing new, finish what runs
+            // Isolated: while this run waits inside its own parallel loops, its thread must
+            // not pick up another run (NLopt's generator state is per thread).
+            RunResult r;
+            try {
+                tbb::this_task_arena::isolate(
+                    [&] { r = run_compare_one(c, instances, todo[i], &progress); });
+            } catch (...) {
+                // Caught here, not by TBB: an exception escaping the loop would cancel the
+                // runs in flight half-way, and a cancelled run must never be checkpointed.
                 std::lock_guard<std::mutex> lock(mu);
-                std::fputs(line.c_str(), ck);
-                std::fflush(ck);  // a killed comparison loses at most the run being written
-                results[static_cast<std::size_t>(r.run)] = std::move(r);
-                done[static_cast<std::size_t>(todo[i].run)] = 1;
-                ++runs_done;
-            });
-        } catch (...) {
-            failure = std::current_exception();
-        }
+                if (!failure) failure = std::current_exception();
+                failed = true;
+                return;
+            }
+            const std::string line = run_to_json(c, todo[i], r).dump() + "\n";
+            std::lock_guard<std::mutex> lock(mu);
+            std::fputs(line.c_str(), ck);
+            std::fflush(ck);  // a killed comparison loses at most the run being written
+            results[static_cast<std::size_t>(r.run)] = std::move(r);
+            done[static_cast<std::size_t>(todo[i].run)] = 1;
+            ++runs_done;
+        });
         finished = true;
         progress_line.join();
         signal(SIGINT, SIG_DFL);
@@ -157,7 +185,9 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         if (failure) std::rethrow_exception(failure);
         if (g_interrupted) {
             if (!global.quiet)
-                std::fprintf(stderr, "compare: interrupted, %ld/%zu runs kept in %s; run the same command again to continue\n",
+                std::fprintf(stderr,
+                             "compare: interrupted, %ld/%zu runs kept in %s; run the same command "
+                             "again to continue\n",
                              runs_done.load(), keys.size(), ckpt.string().c_str());
             return 130;
         }
@@ -177,13 +207,19 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                     for (const auto& row : ob["optimizers"])
                         if (row["optimizer"] == label) {
                             const auto& h = row["held_out"];
-                            std::printf("  %2d. %-28s %s\n", row["rank"].get<int>(), label.get<std::string>().c_str(),
-                                        h["median"].is_null() ? "-" : std::to_string(h["median"].get<double>()).c_str());
+                            std::printf("  %2d. %-28s %s\n", row["rank"].get<int>(),
+                                        label.get<std::string>().c_str(),
+                                        h["median"].is_null()
+                                            ? "-"
+                                            : std::to_string(h["median"].get<double>()).c_str());
                         }
             }
-            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            std::printf("wrote %s/summary.json, summary.md, runs.csv, traces.csv (%zu runs, %.1f s this session)\n",
-                        out.string().c_str(), keys.size(), el);
+            const double el =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::printf(
+                "wrote %s/summary.json, summary.md, runs.csv, traces.csv (%zu runs, %.1f s this "
+                "session)\n",
+                out.string().c_str(), keys.size(), el);
         }
         return 0;
     };

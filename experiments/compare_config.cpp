@@ -1,6 +1,7 @@
 #include "experiments/compare_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -21,7 +22,8 @@ void require(bool ok, const std::string& field, const std::string& range) {
 // Labels name CSV fields and picture files: keep them plain.
 void check_label(const std::string& s, const std::string& field) {
     const bool ok = !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char ch) {
-        return std::isalnum(static_cast<unsigned char>(ch)) || std::string("_.:+=-").find(ch) != std::string::npos;
+        return std::isalnum(static_cast<unsigned char>(ch)) ||
+               std::string("_.:+=-").find(ch) != std::string::npos;
     });
     require(ok, field, "1-64 characters of letters, digits and _.:+=- (got \"" + s + "\")");
 }
@@ -64,7 +66,8 @@ CompareOptimizer optimizer_from_json(const nlohmann::json& j, const std::string&
         // The registry names "optimizer" or "optimizer_settings.<key>": point into this entry.
         const std::string prefix = "optimizer_settings";
         const std::string& f = e.field();
-        throw e.renamed(f.rfind(prefix, 0) == 0 ? o.path_of("settings") + f.substr(prefix.size()) : o.path_of("name"));
+        throw e.renamed(f.rfind(prefix, 0) == 0 ? o.path_of("settings") + f.substr(prefix.size())
+                                                : o.path_of("name"));
     }
     return a;
 }
@@ -75,11 +78,14 @@ CompareObjective objective_from_json(const nlohmann::json& j, const std::string&
     std::string label;
     o.get("label", label);
     if (const nlohmann::json* t = o.raw("targets")) {
-        if (!t->is_array()) throw InputError(o.path_of("targets"), "must be an array of objective values (omit it to derive them)");
+        if (!t->is_array())
+            throw InputError(o.path_of("targets"),
+                             "must be an array of objective values (omit it to derive them)");
         for (std::size_t i = 0; i < t->size(); ++i) {
-            const double v = json_double((*t)[i], o.path_of("targets") + "[" + std::to_string(i) + "]");
-            require(std::isfinite(v) && v >= 0.0 && v <= 1e6, o.path_of("targets") + "[" + std::to_string(i) + "]",
-                    "in [0, 1e6]");
+            const double v =
+                json_double((*t)[i], o.path_of("targets") + "[" + std::to_string(i) + "]");
+            require(std::isfinite(v) && v >= 0.0 && v <= 1e6,
+                    o.path_of("targets") + "[" + std::to_string(i) + "]", "in [0, 1e6]");
             ob.targets.push_back(v);
         }
         std::sort(ob.targets.begin(), ob.targets.end());
@@ -98,33 +104,40 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
     CompareConfig c;
     std::string schema;
     if (o.get("schema", schema) && schema != kCompareSchema)
-        throw InputError(o.path_of("schema"), std::string("must be \"") + kCompareSchema + "\" (got \"" + schema + "\")");
+        throw InputError(o.path_of("schema"), std::string("must be \"") + kCompareSchema +
+                                                  "\" (got \"" + schema + "\")");
 
     auto list = [&](const char* key, std::size_t max) -> const nlohmann::json* {
         const nlohmann::json* v = o.raw(key);
         if (v && (!v->is_array() || v->empty() || v->size() > max))
-            throw InputError(o.path_of(key), "must be an array of 1 to " + std::to_string(max) + " entries");
+            throw InputError(o.path_of(key),
+                             "must be an array of 1 to " + std::to_string(max) + " entries");
         return v;
     };
     if (const nlohmann::json* a = list("optimizers", 200)) {
         for (std::size_t i = 0; i < a->size(); ++i)
-            c.optimizers.push_back(optimizer_from_json((*a)[i], o.path_of("optimizers") + "[" + std::to_string(i) + "]"));
+            c.optimizers.push_back(optimizer_from_json(
+                (*a)[i], o.path_of("optimizers") + "[" + std::to_string(i) + "]"));
     } else {
         c.optimizers = default_optimizers();
     }
     if (const nlohmann::json* a = list("objectives", 20)) {
         for (std::size_t i = 0; i < a->size(); ++i)
-            c.objectives.push_back(objective_from_json((*a)[i], o.path_of("objectives") + "[" + std::to_string(i) + "]"));
+            c.objectives.push_back(objective_from_json(
+                (*a)[i], o.path_of("objectives") + "[" + std::to_string(i) + "]"));
     } else {
         c.objectives = default_objectives();
     }
     std::set<std::string> seen;
     for (std::size_t i = 0; i < c.optimizers.size(); ++i)
-        require(seen.insert(c.optimizers[i].label).second, o.path_of("optimizers") + "[" + std::to_string(i) + "].label",
-                "unique (\"" + c.optimizers[i].label + "\" is used twice; give each entry a label)");
+        require(
+            seen.insert(c.optimizers[i].label).second,
+            o.path_of("optimizers") + "[" + std::to_string(i) + "].label",
+            "unique (\"" + c.optimizers[i].label + "\" is used twice; give each entry a label)");
     seen.clear();
     for (std::size_t i = 0; i < c.objectives.size(); ++i)
-        require(seen.insert(c.objectives[i].label).second, o.path_of("objectives") + "[" + std::to_string(i) + "].label",
+        require(seen.insert(c.objectives[i].label).second,
+                o.path_of("objectives") + "[" + std::to_string(i) + "].label",
                 "unique (\"" + c.objectives[i].label + "\" is used twice)");
 
     if (const nlohmann::json* m = o.raw("instances")) {
@@ -137,7 +150,8 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
         mo.get("gap", c.medium.gap_factor);
         mo.get("seed", c.medium.seed);
         mo.finish();
-        require(c.instances >= 1 && c.instances <= 1000, mo.path_of("count"), "an integer in [1, 1000]");
+        require(c.instances >= 1 && c.instances <= 1000, mo.path_of("count"),
+                "an integer in [1, 1000]");
         try {
             c.medium.validate();
         } catch (const InputError& e) {
@@ -149,7 +163,8 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
     o.get("seed", seed);
     if (const nlohmann::json* s = o.raw("seeds")) {
         if (s->is_array()) {
-            require(!s->empty() && s->size() <= 10000, o.path_of("seeds"), "a count in [1, 10000] or a list of 1 to 10000 seeds");
+            require(!s->empty() && s->size() <= 10000, o.path_of("seeds"),
+                    "a count in [1, 10000] or a list of 1 to 10000 seeds");
             std::set<std::uint64_t> distinct;
             for (std::size_t i = 0; i < s->size(); ++i) {
                 const std::string p = o.path_of("seeds") + "[" + std::to_string(i) + "]";
@@ -169,7 +184,8 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
         JsonObject bo(*b, o.path_of("budget"));
         bo.get("evaluations", c.evaluations);
         bo.finish();  // no time budget: a comparison must not depend on the machine
-        require(c.evaluations >= 2 && c.evaluations <= 10000000L, bo.path_of("evaluations"), "an integer in [2, 10000000]");
+        require(c.evaluations >= 2 && c.evaluations <= 10000000L, bo.path_of("evaluations"),
+                "an integer in [2, 10000000]");
     }
     if (const nlohmann::json* h = o.raw("held_out")) {
         JsonObject ho(*h, o.path_of("held_out"));
@@ -181,32 +197,37 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
             c.held_out.validate();
         } catch (const InputError& e) {
             const std::string prefix = "robustness.";
-            throw e.renamed(ho.path_of(e.field().substr(e.field().rfind(prefix, 0) == 0 ? prefix.size() : 0).c_str()));
+            throw e.renamed(ho.path_of(
+                e.field().substr(e.field().rfind(prefix, 0) == 0 ? prefix.size() : 0).c_str()));
         }
-        require(std::find(c.held_out.epsilons.begin(), c.held_out.epsilons.end(), c.headline_epsilon) !=
-                    c.held_out.epsilons.end(),
+        require(std::find(c.held_out.epsilons.begin(), c.held_out.epsilons.end(),
+                          c.headline_epsilon) != c.held_out.epsilons.end(),
                 ho.path_of("headline_epsilon"), "one of held_out.epsilons");
     }
-    if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
+    if (const nlohmann::json* p = o.raw("params"))
+        c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
 
     bool reference_given = o.get("reference", c.reference);
     o.finish();
     if (reference_given) {
         require(std::any_of(c.optimizers.begin(), c.optimizers.end(),
                             [&](const CompareOptimizer& a) { return a.label == c.reference; }),
-                o.path_of("reference"), "the label of one of the optimizers (got \"" + c.reference + "\")");
+                o.path_of("reference"),
+                "the label of one of the optimizers (got \"" + c.reference + "\")");
     } else {
         auto ls = std::find_if(c.optimizers.begin(), c.optimizers.end(),
                                [](const CompareOptimizer& a) { return a.name == "local-search"; });
         c.reference = (ls != c.optimizers.end() ? *ls : c.optimizers.front()).label;
     }
-    require(c.runs() <= 10000000L, o.path_of("seeds"), "few enough: optimizers x objectives x instances x seeds <= 10000000");
+    require(c.runs() <= 10000000L, o.path_of("seeds"),
+            "few enough: optimizers x objectives x instances x seeds <= 10000000");
     return c;
 }
 
 nlohmann::json compare_config_to_json(const CompareConfig& c) {
     nlohmann::json opts = nlohmann::json::array(), objs = nlohmann::json::array();
-    for (const CompareOptimizer& a : c.optimizers) opts.push_back({{"name", a.name}, {"label", a.label}, {"settings", a.settings}});
+    for (const CompareOptimizer& a : c.optimizers)
+        opts.push_back({{"name", a.name}, {"label", a.label}, {"settings", a.settings}});
     for (const CompareObjective& ob : c.objectives) {
         nlohmann::json j = objective_settings_to_json(ob.settings);
         j["label"] = ob.label;
@@ -227,7 +248,10 @@ nlohmann::json compare_config_to_json(const CompareConfig& c) {
             {"seeds", c.seeds},
             {"budget", {{"evaluations", c.evaluations}}},
             {"reference", c.reference},
-            {"held_out", {{"starts", c.held_out.starts}, {"epsilons", c.held_out.epsilons}, {"headline_epsilon", c.headline_epsilon}}},
+            {"held_out",
+             {{"starts", c.held_out.starts},
+              {"epsilons", c.held_out.epsilons},
+              {"headline_epsilon", c.headline_epsilon}}},
             {"params", params_to_json(c.params)}};
 }
 

@@ -25,9 +25,10 @@ struct CompareOptimizer {
 };
 
 struct CompareObjective {
-    std::string label;              // unique (default: the kind)
+    std::string label;  // unique (default: the kind)
     ObjectiveSettings settings;
-    std::vector<double> targets;    // objective values for ERT / ECDF; empty: derived (deciles of the final bests)
+    std::vector<double>
+        targets;  // objective values for ERT / ECDF; empty: derived (deciles of the final bests)
 };
 
 struct CompareConfig {
@@ -38,11 +39,13 @@ struct CompareConfig {
     // embedded default medium).
     int instances = 3;
     MediumSpec medium;
-    std::vector<std::uint64_t> seeds;  // one run per seed; a count n in the file means seed, ..., seed + n - 1
+    std::vector<std::uint64_t>
+        seeds;  // one run per seed; a count n in the file means seed, ..., seed + n - 1
     long evaluations = 500;
-    std::string reference;             // the label the tests compare against (default: first local-search)
+    std::string reference;  // the label the tests compare against (default: first local-search)
     RobustnessSettings held_out;
-    double headline_epsilon = 1e-3;    // the held-out level that judges a run (must be in held_out.epsilons)
+    double headline_epsilon =
+        1e-3;  // the held-out level that judges a run (must be in held_out.epsilons)
     SimParams params;
 
     long runs() const {

@@ -51,8 +51,10 @@ std::vector<double> u_counts(std::size_t n1, std::size_t n2) {
         cur[0] = {1.0};
         for (std::size_t j = 1; j <= n2; ++j) {
             std::vector<double> f(i * j + 1, 0.0);
-            for (std::size_t k = 0; k < prev[j].size(); ++k) f[k + j] += prev[j][k];  // last is an a: beats j b's
-            for (std::size_t k = 0; k < cur[j - 1].size(); ++k) f[k] += cur[j - 1][k];  // last is a b
+            for (std::size_t k = 0; k < prev[j].size(); ++k)
+                f[k + j] += prev[j][k];  // last is an a: beats j b's
+            for (std::size_t k = 0; k < cur[j - 1].size(); ++k)
+                f[k] += cur[j - 1][k];  // last is a b
             cur[j] = std::move(f);
         }
         std::swap(prev, cur);
@@ -62,7 +64,8 @@ std::vector<double> u_counts(std::size_t n1, std::size_t n2) {
 
 }  // namespace
 
-MannWhitney mann_whitney_u(const std::vector<double>& a, const std::vector<double>& b, std::size_t exact_max) {
+MannWhitney mann_whitney_u(const std::vector<double>& a, const std::vector<double>& b,
+                           std::size_t exact_max) {
     MannWhitney r;
     const std::size_t n1 = a.size(), n2 = b.size();
     if (n1 == 0 || n2 == 0) return r;
@@ -70,7 +73,8 @@ MannWhitney mann_whitney_u(const std::vector<double>& a, const std::vector<doubl
     std::vector<std::pair<double, int>> pooled;
     for (double x : a) pooled.push_back({x, 0});
     for (double x : b) pooled.push_back({x, 1});
-    std::sort(pooled.begin(), pooled.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    std::sort(pooled.begin(), pooled.end(),
+              [](const auto& p, const auto& q) { return p.first < q.first; });
     const double n = static_cast<double>(n1 + n2);
     double rank_sum_a = 0, tie_term = 0;
     bool ties = false;
@@ -111,7 +115,8 @@ std::vector<double> holm(const std::vector<double>& p) {
     const std::size_t m = p.size();
     std::vector<std::size_t> order(m);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
     std::vector<double> adj(m);
     double running = 0;
     for (std::size_t k = 0; k < m; ++k) {
@@ -121,7 +126,8 @@ std::vector<double> holm(const std::vector<double>& p) {
     return adj;
 }
 
-long first_hit(const std::vector<long>& evaluation, const std::vector<double>& best, double target) {
+long first_hit(const std::vector<long>& evaluation, const std::vector<double>& best,
+               double target) {
     for (std::size_t i = 0; i < evaluation.size() && i < best.size(); ++i)
         if (best[i] >= target) return evaluation[i];  // NaN (no feasible yet) never reaches
     return 0;
@@ -134,7 +140,8 @@ double ert(const std::vector<TargetHit>& runs) {
         spent += static_cast<double>(r.hit > 0 ? r.hit : r.spent);
         successes += r.hit > 0;
     }
-    return successes ? spent / static_cast<double>(successes) : std::numeric_limits<double>::infinity();
+    return successes ? spent / static_cast<double>(successes)
+                     : std::numeric_limits<double>::infinity();
 }
 
 std::vector<double> ecdf(const std::vector<long>& hits, const std::vector<long>& at) {
@@ -145,7 +152,8 @@ std::vector<double> ecdf(const std::vector<long>& hits, const std::vector<long>&
     std::vector<double> out;
     for (long e : at) {
         const auto k = std::upper_bound(h.begin(), h.end(), e) - h.begin();
-        out.push_back(hits.empty() ? NAN : static_cast<double>(k) / static_cast<double>(hits.size()));
+        out.push_back(hits.empty() ? NAN
+                                   : static_cast<double>(k) / static_cast<double>(hits.size()));
     }
     return out;
 }

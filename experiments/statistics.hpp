@@ -20,15 +20,16 @@ struct Describe {
 Describe describe(const std::vector<double>& v);
 
 struct MannWhitney {
-    double u = 0;       // U of the first sample: pairs with a > b, plus half the ties
-    double z = 0;       // normal approximation, continuity-corrected, tie-corrected variance
-    double p = 1;       // two-sided
-    bool exact = false; // p from the exact null distribution (small samples without ties)
+    double u = 0;        // U of the first sample: pairs with a > b, plus half the ties
+    double z = 0;        // normal approximation, continuity-corrected, tie-corrected variance
+    double p = 1;        // two-sided
+    bool exact = false;  // p from the exact null distribution (small samples without ties)
 };
 // Two-sided Mann-Whitney U test of a against b. Exact p when there are no ties and both
 // samples have at most 'exact_max' values; otherwise the normal approximation with the
 // tie correction of the variance and a continuity correction of 0.5 (scipy's defaults).
-MannWhitney mann_whitney_u(const std::vector<double>& a, const std::vector<double>& b, std::size_t exact_max = 8);
+MannWhitney mann_whitney_u(const std::vector<double>& a, const std::vector<double>& b,
+                           std::size_t exact_max = 8);
 
 // Holm-Bonferroni adjusted p-values, in the order given (monotone, capped at 1).
 std::vector<double> holm(const std::vector<double>& p);

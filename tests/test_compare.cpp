@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 
 #include "cli_runner.hpp"
 #include "experiments/statistics.hpp"
@@ -102,11 +104,13 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
         std::string cur;
         bool quoted = false;
         for (char ch : line) {
-            if (ch == '"') quoted = !quoted;
+            if (ch == '"')
+                quoted = !quoted;
             else if (ch == ',' && !quoted) {
                 cols.push_back(cur);
                 cur.clear();
-            } else cur += ch;
+            } else
+                cur += ch;
         }
         cols.push_back(cur);
         rows.push_back(cols);
@@ -132,8 +136,10 @@ std::vector<std::vector<std::string>> without_wall(const std::string& text) {
 void erase_wall(json& j) {
     if (j.is_object()) {
         for (auto it = j.begin(); it != j.end();) {
-            if (it.key().rfind("wall", 0) == 0) it = j.erase(it);
-            else erase_wall(*it++);
+            if (it.key().rfind("wall", 0) == 0)
+                it = j.erase(it);
+            else
+                erase_wall(*it++);
         }
     } else if (j.is_array()) {
         for (auto& v : j) erase_wall(v);
@@ -141,7 +147,7 @@ void erase_wall(json& j) {
 }
 
 class CompareCli : public test::CliTest {
-protected:
+  protected:
     void SetUp() override {
         CliTest::SetUp();
         // 2 optimizers x 1 objective x 2 instances x 2 seeds = 8 runs of 12 evaluations.
@@ -152,13 +158,18 @@ protected:
             "instances": {"count": 2}, "seeds": 2, "budget": {"evaluations": 12},
             "held_out": {"starts": 5}})");
     }
-    json summary(const std::string& out) const { return json::parse(slurp(path(out + "/summary.json"))); }
+    json summary(const std::string& out) const {
+        return json::parse(slurp(path(out + "/summary.json")));
+    }
     CliRun compare(const std::string& out, const std::string& extra = "") const {
-        return run("compare --quiet --config " + path("tiny.json") + " --out " + path(out) + " " + extra);
+        return run("compare --quiet --config " + path("tiny.json") + " --out " + path(out) + " " +
+                   extra);
     }
     void expect_same_outputs(const std::string& a, const std::string& b) const {
         for (const char* f : {"traces.csv", "runs.csv"})
-            EXPECT_EQ(without_wall(slurp(path(a + "/" + f))), without_wall(slurp(path(b + "/" + f)))) << f;
+            EXPECT_EQ(without_wall(slurp(path(a + "/" + f))),
+                      without_wall(slurp(path(b + "/" + f))))
+                << f;
         for (const char* f : {"curves.csv", "ecdf.csv"})
             EXPECT_EQ(slurp(path(a + "/" + f)), slurp(path(b + "/" + f))) << f;
         json sa = summary(a), sb = summary(b);
@@ -171,14 +182,17 @@ protected:
 TEST_F(CompareCli, TinyComparisonWritesConsistentOutputs) {
     const CliRun r = compare("c");
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* f : {"config.json", "checkpoint.jsonl", "traces.csv", "runs.csv", "curves.csv", "ecdf.csv",
-                          "summary.json", "summary.md", "instances/instance-0.json", "instances/instance-1.json"})
+    for (const char* f :
+         {"config.json", "checkpoint.jsonl", "traces.csv", "runs.csv", "curves.csv", "ecdf.csv",
+          "summary.json", "summary.md", "instances/instance-0.json", "instances/instance-1.json"})
         EXPECT_TRUE(fs::exists(path(std::string("c/") + f))) << f;
     EXPECT_EQ(lines_in(path("c/checkpoint.jsonl")), 9);  // header + 8 runs
     const auto runs = csv_rows(slurp(path("c/runs.csv")));
     ASSERT_EQ(runs.size(), 9u);
     const auto& h = runs[0];
-    auto col = [&](const char* name) { return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin()); };
+    auto col = [&](const char* name) {
+        return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    };
     ASSERT_LT(col("heldout"), h.size());
     ASSERT_LT(col("heldout_mean_0.001"), h.size());
     const json s = summary("c");
@@ -202,13 +216,16 @@ TEST_F(CompareCli, TinyComparisonWritesConsistentOutputs) {
         EXPECT_EQ(row["runs"], 4);
         std::sort(held.begin(), held.end());
         std::sort(best.begin(), best.end());
-        EXPECT_DOUBLE_EQ(row["held_out"]["median"].get<double>(), 0.5 * (held[1] + held[2])) << label;
-        EXPECT_DOUBLE_EQ(row["final_best"]["median"].get<double>(), 0.5 * (best[1] + best[2])) << label;
+        EXPECT_DOUBLE_EQ(row["held_out"]["median"].get<double>(), 0.5 * (held[1] + held[2]))
+            << label;
+        EXPECT_DOUBLE_EQ(row["final_best"]["median"].get<double>(), 0.5 * (best[1] + best[2]))
+            << label;
         EXPECT_DOUBLE_EQ(row["final_best"]["max"].get<double>(), best[3]) << label;
         // The lowest derived target (the 10% decile of all finals) is reached by every run
         // whose final best is at least as high, and success counts match runs.csv.
         const double t0 = ob["targets"][0].get<double>();
-        const long reach = std::count_if(best.begin(), best.end(), [&](double b) { return b >= t0; });
+        const long reach =
+            std::count_if(best.begin(), best.end(), [&](double b) { return b >= t0; });
         EXPECT_EQ(row["targets"][0]["successes"].get<long>(), reach) << label;
         if (label == "random") {
             ASSERT_TRUE(row.contains("versus_reference"));
@@ -218,10 +235,15 @@ TEST_F(CompareCli, TinyComparisonWritesConsistentOutputs) {
             EXPECT_FALSE(row.contains("versus_reference"));
         }
     }
+    // Every run of an optimizer has its own random stream (not shared across instances).
+    std::set<std::string> streams;
+    for (std::size_t i = 1; i < runs.size(); ++i)
+        streams.insert(runs[i][col("optimizer")] + "/" + runs[i][col("search_seed")]);
+    EXPECT_EQ(streams.size(), 8u);
     // Traces: every run starts at evaluation 1 and ends at its last evaluation; best never falls.
     const auto tr = csv_rows(slurp(path("c/traces.csv")));
     std::map<std::string, std::vector<long>> evals;
-    for (std::size_t i = 1; i < tr.size(); ++i) evals[tr[i][0]].push_back(std::stol(tr[i][6]));
+    for (std::size_t i = 1; i < tr.size(); ++i) evals[tr[i][0]].push_back(std::stol(tr[i][7]));
     ASSERT_EQ(evals.size(), 8u);
     for (const auto& [run, e] : evals) {
         EXPECT_EQ(e.front(), 1) << run;
@@ -279,8 +301,9 @@ TEST_F(CompareCli, ResumeRunsOnlyTheMissingRuns) {
 TEST_F(CompareCli, CtrlCKeepsFinishedRunsAndTheRerunCompletes) {
     ASSERT_EQ(compare("full").code, 0);
     const std::string ckpt = path("c/checkpoint.jsonl");
-    const CliRun stopped = run_and_signal_when("compare --threads 1 --config " + path("tiny.json") + " --out " + path("c"),
-                                               [&] { return lines_in(ckpt) >= 2; }, SIGINT);
+    const CliRun stopped = run_and_signal_when(
+        "compare --threads 1 --config " + path("tiny.json") + " --out " + path("c"),
+        [&] { return lines_in(ckpt) >= 2; }, SIGINT);
     ASSERT_EQ(stopped.code, 130) << stopped.err;
     EXPECT_FALSE(fs::exists(path("c/summary.json")));
     const long kept = lines_in(ckpt) - 1;
@@ -295,23 +318,32 @@ TEST_F(CompareCli, CtrlCKeepsFinishedRunsAndTheRerunCompletes) {
 TEST_F(CompareCli, BadConfigsExitTwoNamingTheField) {
     auto bad = [&](const std::string& name, const std::string& text, const std::string& needle) {
         write(name, text);
-        expect_one_line_error(run("compare --config " + path(name) + " --out " + path("x_" + name)), needle);
+        expect_one_line_error(run("compare --config " + path(name) + " --out " + path("x_" + name)),
+                              needle);
     };
-    bad("name.json", R"({"optimizers": [{"name": "local-search"}, {"name": "nlopt:XX_NOPE"}]})", "optimizers[1].name");
-    bad("unknown_opt.json", R"({"optimizers": [{"name": "hill-climb"}]})", "optimizers[0].name: unknown optimizer");
+    bad("name.json", R"({"optimizers": [{"name": "local-search"}, {"name": "nlopt:XX_NOPE"}]})",
+        "optimizers[1].name");
+    bad("unknown_opt.json", R"({"optimizers": [{"name": "hill-climb"}]})",
+        "optimizers[0].name: unknown optimizer");
     bad("setting.json", R"({"optimizers": [{"name": "local-search", "settings": {"batch": 0}}]})",
         "optimizers[0].settings.batch: must be an integer in [1, 4096]");
-    bad("setting_key.json", R"({"optimizers": [{"name": "random-search", "settings": {"step": 1}}]})",
+    bad("setting_key.json",
+        R"({"optimizers": [{"name": "random-search", "settings": {"step": 1}}]})",
         "optimizers[0].settings.step");
-    bad("dup.json", R"({"optimizers": [{"name": "local-search"}, {"name": "local-search"}]})", "optimizers[1].label: must be unique");
+    bad("dup.json", R"({"optimizers": [{"name": "local-search"}, {"name": "local-search"}]})",
+        "optimizers[1].label: must be unique");
     bad("key.json", R"({"colour": 1})", "colour");
-    bad("objective.json", R"({"objectives": [{"kind": "robust", "starts": 0}]})", "objectives[0].starts");
+    bad("objective.json", R"({"objectives": [{"kind": "robust", "starts": 0}]})",
+        "objectives[0].starts");
     bad("kind.json", R"({"objectives": [{"kind": "fancy"}]})", "objectives[0].kind");
-    bad("budget.json", R"({"budget": {"evaluations": 1}})", "budget.evaluations: must be an integer in [2, 10000000]");
+    bad("budget.json", R"({"budget": {"evaluations": 1}})",
+        "budget.evaluations: must be an integer in [2, 10000000]");
     bad("seconds.json", R"({"budget": {"seconds": 10}})", "budget.seconds");
     bad("seeds.json", R"({"seeds": 0})", "seeds");
-    bad("instances.json", R"({"instances": {"count": 2, "porosity": 1.5}})", "instances.porosity: must be in (0, 1)");
-    bad("headline.json", R"({"held_out": {"headline_epsilon": 0.01}})", "held_out.headline_epsilon: must be one of");
+    bad("instances.json", R"({"instances": {"count": 2, "porosity": 1.5}})",
+        "instances.porosity: must be in (0, 1)");
+    bad("headline.json", R"({"held_out": {"headline_epsilon": 0.01}})",
+        "held_out.headline_epsilon: must be one of");
     bad("held_out.json", R"({"held_out": {"starts": 0}})", "held_out.starts");
     bad("reference.json", R"({"reference": "nobody"})", "reference: must be the label");
     bad("schema.json", R"({"schema": "droptort.sweep/1"})", "schema");
@@ -319,9 +351,11 @@ TEST_F(CompareCli, BadConfigsExitTwoNamingTheField) {
     expect_one_line_error(run("compare --resume --out " + path("nothing")), "--resume");
     // Another config in a folder that holds a comparison.
     ASSERT_EQ(compare("z").code, 0);
-    write("other.json", R"({"optimizers": [{"name": "random-search"}], "objectives": [{"kind": "single"}],
+    write("other.json",
+          R"({"optimizers": [{"name": "random-search"}], "objectives": [{"kind": "single"}],
         "instances": {"count": 1}, "seeds": 1, "budget": {"evaluations": 3}, "held_out": {"starts": 2}})");
-    expect_one_line_error(run("compare --config " + path("other.json") + " --out " + path("z")), "another config");
+    expect_one_line_error(run("compare --config " + path("other.json") + " --out " + path("z")),
+                          "another config");
 }
 
 }  // namespace
