@@ -258,5 +258,30 @@ TEST_F(PagmoCli, BestJsonOfAPagmoRunReplaysBitForBit) {
     EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
 }
 
+TEST_F(PagmoCli, KilledRunsResumeToTheUninterruptedResult) {
+    // Islands checkpoint from their own threads; pso_gen evaluates generations as batches.
+    ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("m.json")).code, 0);
+    for (const char* settings : {R"("pagmo:cmaes", "optimizer_settings": {"islands": 2})",
+                                 R"("pagmo:pso_gen", "optimizer_settings": {})"}) {
+        write("cfg.json", std::string(R"({"optimizer": )") + settings +
+                              R"(, "objective": {"kind": "single"}, "budget": {"evaluations": 300}})");
+        const std::string opts = "search --quiet --medium " + path("m.json") + " --config " + path("cfg.json") + " --out ";
+        ASSERT_EQ(run(opts + path("full")).code, 0) << slurp(path("stderr"));
+        const std::string ckpt = path("k/checkpoint.jsonl");
+        const test::CliRun killed = run_and_signal_when(opts + path("k"), [&] { return lines_in(ckpt) >= 120; }, SIGKILL);
+        ASSERT_EQ(killed.code, 128 + SIGKILL) << settings;
+        ASSERT_FALSE(std::filesystem::exists(path("k/best.json"))) << "finished before the kill";
+        const test::CliRun r = run("search --quiet --out " + path("k") + " --resume");
+        ASSERT_EQ(r.code, 0) << r.err;
+        const auto a = nlohmann::json::parse(slurp(path("full/best.json")));
+        const auto b = nlohmann::json::parse(slurp(path("k/best.json")));
+        EXPECT_EQ(a["value"], b["value"]) << settings;
+        EXPECT_EQ(a["best_evaluation"], b["best_evaluation"]) << settings;
+        EXPECT_EQ(a["medium"], b["medium"]) << settings;
+        std::filesystem::remove_all(path("full"));
+        std::filesystem::remove_all(path("k"));
+    }
+}
+
 }  // namespace
 }  // namespace droptort
