@@ -10,6 +10,7 @@ option(DROPTORT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(DROPTORT_NATIVE "Tune for the build machine's instruction set (-march=native)" OFF)
 option(DROPTORT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DROPTORT_BUILD_BENCH "Build droptort_bench (Google Benchmark)" ON)
+option(DROPTORT_FUZZ "Build the libFuzzer targets of fuzz/ (clang; instruments the whole library)" OFF)
 
 # Results must not depend on the instruction set or the optimiser's choices:
 # FMA contraction changes the bits of every force evaluation, so it is off in every build.
@@ -19,6 +20,12 @@ if(DROPTORT_NATIVE)
 endif()
 if(DROPTORT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DROPTORT_FUZZ)
+  # Coverage instrumentation for every library, so the fuzzers see inside the loaders.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -43,4 +50,7 @@ add_subdirectory(experiments)
 if(DROPTORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(DROPTORT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

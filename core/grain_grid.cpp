@@ -26,9 +26,14 @@ GrainGrid build_grain_grid(const Medium& medium) {
     if (medium.grains.empty()) return g;
     g.y_lo = -rmax;
     g.y_hi = H + rmax;
-    // Cells about one maximum radius wide: a grain spans at most 3x3 of them.
-    g.nx = std::max(1, static_cast<int>(std::floor(W / rmax)));
-    g.ny = std::max(1, static_cast<int>(std::floor((g.y_hi - g.y_lo) / rmax)));
+    // Cells about one maximum radius wide: a grain spans at most 3x3 of them. Tiny grains in a
+    // wide box would ask for billions of cells: at most kMaxGridCells per side (wider cells
+    // list more grains each and give the same contacts).
+    auto cells_along = [rmax](double length) {
+        return std::max(1, static_cast<int>(std::min(std::floor(length / rmax), double(kMaxGridCells))));
+    };
+    g.nx = cells_along(W);
+    g.ny = cells_along(g.y_hi - g.y_lo);
     const double cw = W / g.nx, ch = (g.y_hi - g.y_lo) / g.ny;
     g.inv_cell_w = 1.0 / cw;
     g.inv_cell_h = 1.0 / ch;

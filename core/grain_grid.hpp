@@ -8,6 +8,9 @@
 
 namespace droptort {
 
+// Cells per side at most (1024 x 1024 cells: a few MB of lists even for tiny grains).
+inline constexpr int kMaxGridCells = 1024;
+
 // One grain or periodic image, in the frame x ∈ [0, W). 40 bytes, read in the hot loop.
 struct GridEntry {
     double x, y;  // centre, image-shifted

@@ -103,6 +103,12 @@ bool JsonObject::get(const char* key, std::vector<double>& out) {
     return true;
 }
 
+std::string schema_of(const nlohmann::json& j) {
+    if (!j.is_object()) return "";
+    const auto it = j.find("schema");
+    return it != j.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 std::string number_text(double v) {
     char buf[32];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly

@@ -42,6 +42,9 @@ private:
 double json_double(const nlohmann::json& v, const std::string& path);
 long json_integer(const nlohmann::json& v, const std::string& path, long lo, long hi);
 
+// The document's "schema" if it is an object with a string "schema", else "" (never throws).
+std::string schema_of(const nlohmann::json& j);
+
 // A number as error messages show it: the shortest text that reads back exactly.
 std::string number_text(double v);
 

@@ -14,6 +14,13 @@ namespace {
 
 double r_hi(const MediumSpec& s) { return s.radius_max > s.radius ? s.radius_max : s.radius; }
 
+// The (real) grain count of a target porosity: Boolean model N = -ln(phi) A / (pi E[r^2]),
+// non-overlapping N = (1 - phi) A / (pi E[r^2]).
+double expected_grain_count(const MediumSpec& s) {
+    const double A = s.domain.width * s.domain.height;
+    return s.overlapping ? -std::log(s.porosity) * A / mean_disc_area(s) : (1.0 - s.porosity) * A / mean_disc_area(s);
+}
+
 }  // namespace
 
 void MediumSpec::validate() const {
@@ -24,14 +31,23 @@ void MediumSpec::validate() const {
         throw InputError("height", "must be in (0, 1e6] (got " + number_text(H) + ")");
     if (grain_count < 0 && !(porosity > 0.0 && porosity < 1.0))
         throw InputError("porosity", "must be in (0, 1) (got " + number_text(porosity) + ")");
-    if (grain_count > 10000000)
-        throw InputError("count", "must be in [0, 10000000] (got " + std::to_string(grain_count) + ")");
+    const std::string max_grains = std::to_string(kMaxGrains);
+    if (grain_count > kMaxGrains)
+        throw InputError("count", "must be in [0, " + max_grains + "] (got " + std::to_string(grain_count) + ")");
     const double half = 0.5 * std::min(W, H);
     if (!(std::isfinite(radius) && radius > 0.0 && radius < half))
         throw InputError("radius", "must be in (0, " + number_text(half) + ") (got " + number_text(radius) + ")");
     if (radius_max != 0.0 && !(std::isfinite(radius_max) && radius_max >= radius && radius_max < half))
         throw InputError("radius_max", "must be 0 or in [radius, " + number_text(half) + ") (got " +
                                            number_text(radius_max) + ")");
+    if (grain_count < 0) {
+        // The count a porosity asks for, before any int conversion (a tiny porosity or radius
+        // would ask for more grains than memory holds).
+        const double n = expected_grain_count(*this);
+        if (!(n <= kMaxGrains))
+            throw InputError("porosity", "needs " + number_text(std::round(n)) + " grains of this radius, at most " +
+                                             max_grains + " are allowed: raise the porosity or the radius");
+    }
     if (!(std::isfinite(gap_factor) && gap_factor >= 0.0 && gap_factor <= 10.0))
         throw InputError("gap", "must be in [0, 10] (got " + number_text(gap_factor) + ")");
     if (max_attempts_per_grain < 1)
@@ -45,10 +61,7 @@ double mean_disc_area(const MediumSpec& s) {
 
 int grain_count_for(const MediumSpec& s) {
     if (s.grain_count >= 0) return s.grain_count;
-    const double A = s.domain.width * s.domain.height;
-    const double n = s.overlapping ? -std::log(s.porosity) * A / mean_disc_area(s)
-                                   : (1.0 - s.porosity) * A / mean_disc_area(s);
-    return static_cast<int>(std::lround(n));
+    return static_cast<int>(std::lround(expected_grain_count(s)));
 }
 
 double nominal_porosity(const MediumSpec& s, int n) {

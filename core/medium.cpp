@@ -21,6 +21,9 @@ void Medium::validate() const {
     const double W = domain.width, H = domain.height;
     if (!(std::isfinite(W) && W > 0.0 && W <= 1e6)) bad("domain.width", "in (0, 1e6]", W);
     if (!(std::isfinite(H) && H > 0.0 && H <= 1e6)) bad("domain.height", "in (0, 1e6]", H);
+    if (grains.size() > static_cast<std::size_t>(kMaxGrains))
+        throw InputError("grains", "must hold at most " + std::to_string(kMaxGrains) + " grains (got " +
+                                       std::to_string(grains.size()) + ")");
     for (std::size_t i = 0; i < grains.size(); ++i) {
         const Grain& g = grains[i];
         const std::string at = "grains[" + std::to_string(i) + "]";

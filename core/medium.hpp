@@ -6,6 +6,10 @@
 
 namespace droptort {
 
+// The most grains a medium may hold: the exact porosity is a sweep whose cost grows with the
+// square of the count, and the paper's finest media have about 1 000 grains.
+inline constexpr int kMaxGrains = 20000;
+
 struct Grain {
     double x = 0.0, y = 0.0, r = 0.0;
 };
@@ -34,7 +38,8 @@ struct Medium {
     GeneratorInfo generator;
 
     double max_radius() const;
-    // Throws InputError for a non-positive domain or a grain outside it / with a bad radius.
+    // Throws InputError for a non-positive domain, more than kMaxGrains grains, or a grain
+    // outside it / with a bad radius.
     void validate() const;
 };
 

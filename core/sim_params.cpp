@@ -34,6 +34,10 @@ void SimParams::validate() const {
     require(path_sample_interval >= 1 && path_sample_interval <= 1000000, "path_sample_interval",
             "an integer in [1, 1000000]", path_sample_interval);
     require(positive(max_time) && max_time <= 1e3, "max_time", "in (0, 1000]", max_time);
+    // A run is at most kMaxSteps steps (a dt of 1e-300 would otherwise never end).
+    if (!(max_time / dt <= kMaxSteps))
+        throw InputError("dt", "must be >= max_time / " + number_text(kMaxSteps) + " (at most " +
+                                   number_text(kMaxSteps) + " steps per droplet; got " + number_text(dt) + ")");
     require(positive(stuck_window), "stuck_window", "> 0", stuck_window);
     require(positive(stuck_drop), "stuck_drop", "> 0", stuck_drop);
     require(std::isfinite(blowup_area) && blowup_area > 1.0, "blowup_area", "> 1", blowup_area);

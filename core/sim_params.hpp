@@ -5,6 +5,9 @@
 
 namespace droptort {
 
+// The most time steps one droplet may take (max_time / dt): 100 times the default run.
+inline constexpr double kMaxSteps = 1e7;
+
 struct SimParams {
     int np = 20;                  // points on the ring
     double point_mass = 0.05;     // droplet mass 1 (mass 1 per point lets gravity crush the ring)

@@ -2,12 +2,13 @@
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
+#include "core/json_object.hpp"
 #include "experiments/search_config.hpp"
 
 namespace droptort {
 
 BestFile read_best_file(const nlohmann::json& j, const std::string& where) {
-    if (!j.is_object() || j.value("schema", "") != kBestSchema)
+    if (schema_of(j) != kBestSchema)
         throw InputError(where, std::string("is not a ") + kBestSchema + " document");
     BestFile b;
     try {

@@ -28,7 +28,7 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what) 
     const std::string text = read_text_file(path, what);
     try {
         return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // malformed, or a number out of range (1e999)
         std::string msg = e.what();
         if (auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
         throw InputError(what, "'" + path + "' is not valid JSON: " + msg);
@@ -48,6 +48,7 @@ PendingFile::~PendingFile() {
 }
 
 void PendingFile::write(const std::string& content) {
+    if (dest_.has_parent_path()) fs::create_directories(dest_.parent_path());
     std::ofstream out(temp_, std::ios::binary | std::ios::trunc);
     out << content;
     out.flush();
@@ -72,7 +73,7 @@ std::vector<nlohmann::json> read_json_lines_truncating(const fs::path& file) {
         pos += line.size() + 1;
         try {
             out.push_back(nlohmann::json::parse(line));
-        } catch (const nlohmann::json::parse_error&) {
+        } catch (const nlohmann::json::exception&) {  // malformed, or a number out of range (1e999)
             break;
         }
         good = pos;
@@ -87,9 +88,18 @@ void prepare_output(const std::string& path, const std::string& flag) {
     const fs::path p(path);
     std::error_code ec;
     if (fs::is_directory(p, ec)) throw InputError(flag, "'" + path + "' is a directory, expected a file name");
-    if (p.has_parent_path()) {
-        fs::create_directories(p.parent_path(), ec);
-        if (ec) throw InputError(flag, "cannot create folder '" + p.parent_path().string() + "': " + ec.message());
+    // The folder is created only when the file is written (PendingFile::write): a command that
+    // fails later leaves nothing behind. Here it must be creatable: its nearest existing
+    // ancestor must be a folder.
+    for (fs::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
+        if (!fs::exists(a, ec)) {
+            if (a == a.parent_path()) break;
+            continue;
+        }
+        if (!fs::is_directory(a, ec))
+            throw InputError(flag, "cannot create folder '" + p.parent_path().string() + "': '" + a.string() +
+                                       "' is not a folder");
+        break;
     }
 }
 

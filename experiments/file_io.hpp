@@ -37,8 +37,8 @@ private:
 // lines before it. A missing file gives no lines.
 std::vector<nlohmann::json> read_json_lines_truncating(const std::filesystem::path& file);
 
-// Output destination check before any work: the parent folder is created, the name must not
-// be a directory. Throws InputError naming the flag.
+// Output destination check before any work: the name must not be a directory and its folder
+// must be creatable (it is created when the file is written). Throws InputError naming the flag.
 void prepare_output(const std::string& path, const std::string& flag);
 
 }  // namespace droptort

@@ -15,6 +15,7 @@
 #include "experiments/commands.hpp"
 #include "experiments/file_io.hpp"
 #include "experiments/render.hpp"
+#include "experiments/search_checkpoint.hpp"
 #include "experiments/search_config.hpp"
 #include "objectives/robustness.hpp"
 #include "objectives/subspace_objective.hpp"
@@ -90,17 +91,6 @@ void write_trace_row(std::FILE* f, const EvalRecord& r) {
                  r.e.tortuosity, r.e.stuck_fraction, r.e.steps);
 }
 
-// Checkpoint records after the header line (a torn last line is dropped by the reader).
-std::vector<EvalRecord> read_checkpoint(const fs::path& file) {
-    const auto lines = read_json_lines_truncating(file);
-    std::vector<EvalRecord> out;
-    if (!lines.empty() && lines.front().value("schema", "") != "droptort.checkpoint/1")
-        throw InputError("--resume", "'" + file.string() + "' is not a droptort checkpoint");
-    for (std::size_t n = 1; n < lines.size(); ++n)
-        out.push_back(record_from_json(lines[n], file.string() + ":" + std::to_string(n + 1)));
-    return out;
-}
-
 std::string robustness_lines(const std::vector<RobustnessLevel>& levels) {
     std::string s;
     char buf[256];
@@ -147,7 +137,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         if (!f->resume && fs::exists(ckpt))
             throw InputError("--out", "'" + out.string() + "' already holds a search: use --resume or another --out");
         std::vector<EvalRecord> replay;
-        if (f->resume) replay = read_checkpoint(ckpt);
+        if (f->resume) replay = read_search_checkpoint(ckpt);
         {
             PendingFile cfg(out / "config.json");
             nlohmann::json cj = search_config_to_json(c);
@@ -190,7 +180,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         const bool need_header = !fs::exists(ckpt) || fs::file_size(ckpt) == 0 || !f->resume;
         std::FILE* ck = std::fopen(ckpt.c_str(), f->resume ? "ab" : "wb");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
-        if (need_header) std::fprintf(ck, "{\"schema\":\"droptort.checkpoint/1\"}\n");
+        if (need_header) std::fprintf(ck, "{\"schema\":\"%s\"}\n", kCheckpointSchema);
         const fs::path trace_partial = out / "trace.csv.partial";
         std::FILE* tr = std::fopen(trace_partial.c_str(), "wb");
         if (!tr) throw std::runtime_error("cannot write '" + trace_partial.string() + "'");
@@ -219,8 +209,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
                 const double rate = std::max(0L, n - replayed) / std::max(1e-9, t - t_begin);
                 double left = (c.evaluations - n) / std::max(rate, 1e-9);
                 if (c.seconds > 0.0) left = std::min(left, c.seconds - t);
-                std::fprintf(stderr, "\rsearch: %ld/%ld evaluations, best %s, %.1f eval/s, ~%.0f s left   ", n,
-                             c.evaluations, best > -1e300 ? std::to_string(best).c_str() : "-", rate, std::max(0.0, left));
+                std::fprintf(stderr, "\rsearch: %ld/%ld evaluations (%ld failed), best %s, %.1f eval/s, ~%.0f s left   ",
+                             n, c.evaluations, progress.failed.load(), best > -1e300 ? std::to_string(best).c_str() : "-",
+                             rate, std::max(0.0, left));
             }
             std::fprintf(stderr, "\n");
         });
@@ -237,7 +228,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         std::fclose(ck);
         std::fclose(tr);
         if (failure && !ev.best()) std::rethrow_exception(failure);
-        if (!ev.best()) throw std::runtime_error("no feasible layout was evaluated (every evaluation was rejected)");
+        if (!ev.best())
+            throw std::runtime_error("no feasible layout was evaluated (every evaluation was rejected; " +
+                                     std::to_string(ev.failed()) + " of " + std::to_string(ev.count()) +
+                                     " failed: NaN or blow-up, see trace.csv.partial)");
 
         // The best layout, replayed at the single middle start with its path for the picture.
         const Improvement& best = *ev.best();
@@ -259,6 +253,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             {"optimizer", {{"name", optimizer->name()}, {"settings", optimizer->settings()}}},
             {"seed", c.seed},
             {"evaluations", ev.count()},
+            {"failed_evaluations", ev.failed()},
             {"best_evaluation", best.index},
             {"stop_reason", failure ? "error" : ev.stop_reason()},
             {"value", best.e.value},
@@ -293,10 +288,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         png.commit();
         fs::rename(trace_partial, out / "trace.csv");
         if (!global.quiet) {
-            std::printf("%s with the %s objective: %ld evaluations (%s), best value %.6f at evaluation %ld, "
+            std::printf("%s with the %s objective: %ld evaluations (%s, %ld failed), best value %.6f at evaluation %ld, "
                         "T(middle start) %.6f (%s), porosity %.4f (start %.4f)\n",
                         optimizer->name().c_str(), objective.name().c_str(), ev.count(),
-                        failure ? "error" : ev.stop_reason().c_str(), best.e.value, best.index, single.tortuosity,
+                        failure ? "error" : ev.stop_reason().c_str(), ev.failed(), best.e.value, best.index, single.tortuosity,
                         to_string(single.status), best_medium.porosity, full.start_porosity());
             std::printf("held-out robustness (%d fresh starts):\n%s", c.robustness.starts,
                         robustness_lines(robustness).c_str());

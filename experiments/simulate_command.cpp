@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 #include "core/json_io.hpp"
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
@@ -43,7 +44,7 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions& global) {
             if (o->medium.porosity >= 0.0)
                 throw InputError("--medium", "give either --medium or --porosity, not both");
             const nlohmann::json j = read_json_file(o->medium_file, "--medium");
-            if (j.is_object() && j.value("schema", "") == kBestSchema) {
+            if (schema_of(j) == kBestSchema) {
                 best = read_best_file(j, o->medium_file);
                 m = best->medium;
                 p = best->params;

@@ -1,11 +1,14 @@
 #include "experiments/sweep.hpp"
 
 #include <cmath>
+#include <limits>
 
+#include "core/input_error.hpp"
 #include "core/json_object.hpp"
 #include "core/media_generators.hpp"
 #include "core/random_stream.hpp"
 #include "core/simulation.hpp"
+#include "experiments/file_io.hpp"
 
 namespace droptort {
 
@@ -74,6 +77,20 @@ nlohmann::json outcome_to_json(const MediumOutcome& m) {
             {"nominal", m.nominal},  {"grains", m.grains}, {"droplets", d}};
 }
 
+namespace {
+
+Status status_of(const nlohmann::json& v, const std::string& path) {
+    if (v.is_string()) {
+        const std::string st = v.get<std::string>();
+        if (st == "exited") return Status::exited;
+        if (st == "stuck") return Status::stuck;
+        if (st == "failed") return Status::failed;
+    }
+    throw InputError(path, "must be \"exited\", \"stuck\" or \"failed\"");
+}
+
+}  // namespace
+
 MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
     MediumOutcome m;
@@ -83,22 +100,52 @@ MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& wher
     o.get("porosity", m.porosity);
     o.get("nominal", m.nominal);
     o.get("grains", m.grains);
-    for (const auto& r : o.need("droplets")) {
+    const nlohmann::json& rows = o.need("droplets");
+    const std::string dp = o.path_of("droplets");
+    if (!rows.is_array()) throw InputError(dp, "must be an array of droplet rows");
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        const nlohmann::json& r = rows[k];
+        const std::string at = dp + "[" + std::to_string(k) + "]";
+        if (!r.is_array() || r.size() != 9) throw InputError(at, "must be an array of 9 values");
+        auto at_i = [&](int c) { return at + "[" + std::to_string(c) + "]"; };
         DropletRow d;
-        const std::string st = r.at(0).get<std::string>();
-        d.status = st == "exited" ? Status::exited : st == "stuck" ? Status::stuck : Status::failed;
-        d.x0 = r.at(1).get<double>();
-        d.tortuosity = r.at(2).is_null() ? NAN : r.at(2).get<double>();
-        d.path_length = r.at(3).get<double>();
-        d.sim_time = r.at(4).get<double>();
-        d.area_min = r.at(5).get<double>();
-        d.area_max = r.at(6).get<double>();
-        d.steps = r.at(7).get<long>();
-        d.touched = r.at(8).get<int>();
+        d.status = status_of(r[0], at_i(0));
+        d.x0 = json_double(r[1], at_i(1));
+        d.tortuosity = r[2].is_null() ? NAN : json_double(r[2], at_i(2));
+        d.path_length = json_double(r[3], at_i(3));
+        d.sim_time = json_double(r[4], at_i(4));
+        d.area_min = json_double(r[5], at_i(5));
+        d.area_max = json_double(r[6], at_i(6));
+        d.steps = json_integer(r[7], at_i(7), 0, std::numeric_limits<long>::max());
+        d.touched = static_cast<int>(json_integer(r[8], at_i(8), 0, std::numeric_limits<int>::max()));
         m.droplets.push_back(d);
     }
     o.finish();
     return m;
+}
+
+std::vector<MediumOutcome> read_sweep_checkpoint(const SweepConfig& c, const std::filesystem::path& file) {
+    std::vector<MediumOutcome> out;
+    std::vector<char> seen(c.porosities.size() * static_cast<std::size_t>(c.media), 0);
+    const auto lines = read_json_lines_truncating(file);
+    for (std::size_t n = 0; n < lines.size(); ++n) {
+        const std::string where = file.string() + ":" + std::to_string(n + 1);
+        MediumOutcome m = outcome_from_json(lines[n], where);
+        // A hand-edited line must still be one of this config's tasks, once, complete.
+        if (m.porosity_index < 0 || m.porosity_index >= static_cast<int>(c.porosities.size()))
+            throw InputError(where + ".i", "must be a porosity index in [0, " + std::to_string(c.porosities.size() - 1) + "]");
+        if (m.medium < 0 || m.medium >= c.media)
+            throw InputError(where + ".j", "must be a medium index in [0, " + std::to_string(c.media - 1) + "]");
+        if (static_cast<int>(m.droplets.size()) != c.droplets)
+            throw InputError(where + ".droplets", "must hold the config's " + std::to_string(c.droplets) + " droplets");
+        char& s = seen[static_cast<std::size_t>(m.porosity_index) * static_cast<std::size_t>(c.media) +
+                       static_cast<std::size_t>(m.medium)];
+        if (s) throw InputError(where, "repeats medium (i " + std::to_string(m.porosity_index) + ", j " +
+                                           std::to_string(m.medium) + ")");
+        s = 1;
+        out.push_back(std::move(m));
+    }
+    return out;
 }
 
 std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes) {

@@ -3,6 +3,7 @@
 // droplets; outcomes are summarised per porosity and fitted. The command adds files,
 // checkpoints and progress around it.
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -40,6 +41,10 @@ MediumOutcome run_medium(const SweepConfig& c, int porosity_index, int medium, d
 
 nlohmann::json outcome_to_json(const MediumOutcome& m);
 MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& where);
+// The media a killed sweep finished (DIR/checkpoint.jsonl, a torn last line cut off), each
+// checked against the config: an index outside it, a repeated medium or a wrong droplet
+// count is an InputError naming the line.
+std::vector<MediumOutcome> read_sweep_checkpoint(const SweepConfig& c, const std::filesystem::path& file);
 
 struct PorosityRow {
     double target = 0, porosity = 0;  // target and mean measured porosity

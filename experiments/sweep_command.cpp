@@ -200,8 +200,7 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         if (fs::exists(ckpt)) {
             if (!fs::exists(out / "config.json") || read_text_file((out / "config.json").string(), "--out") != cfg_text)
                 throw InputError("--out", "'" + out.string() + "' holds a sweep with another config: use another --out");
-            for (const auto& j : read_json_lines_truncating(ckpt))
-                outcomes.push_back(outcome_from_json(j, ckpt.string()));
+            outcomes = read_sweep_checkpoint(c, ckpt);
             if (!global.quiet) std::fprintf(stderr, "sweep: resuming, %zu media done\n", outcomes.size());
         }
         write_file(out / "config.json", cfg_text);

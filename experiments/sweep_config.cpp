@@ -5,6 +5,7 @@
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
+#include "core/media_generators.hpp"
 
 namespace droptort {
 
@@ -15,6 +16,21 @@ void require(bool ok, const std::string& field, const std::string& range) {
 }
 
 bool porosity_ok(double p) { return p > 0.0 && p < 1.0; }
+
+// A medium the sweep will generate must be one generate_medium accepts (e.g. not more grains
+// than kMaxGrains); checked before any work, under the config field that asks for it.
+void check_medium(double porosity, bool overlapping, const SweepConfig& c, const std::string& field) {
+    MediumSpec spec;
+    spec.porosity = porosity;
+    spec.overlapping = overlapping;
+    spec.radius = c.radius;
+    spec.radius_max = c.radius_max;
+    try {
+        spec.validate();
+    } catch (const InputError& e) {
+        throw InputError(field, e.problem());
+    }
+}
 
 }  // namespace
 
@@ -40,6 +56,12 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
     require(c.radius_max == 0.0 || (c.radius_max >= c.radius && c.radius_max < 0.5), o.path_of("radius_max"),
             "0 or in [radius, 0.5)");
     require(c.averaging_chunk >= 1, o.path_of("averaging_chunk"), "an integer >= 1");
+    const double total = static_cast<double>(c.porosities.size()) * c.media * c.droplets;
+    require(total <= kMaxSweepDroplets, o.path_of("droplets"),
+            "such that porosities x media x droplets is at most " + number_text(kMaxSweepDroplets) + " (got " +
+                number_text(total) + ")");
+    for (std::size_t i = 0; i < c.porosities.size(); ++i)
+        check_medium(c.porosities[i], true, c, o.path_of("porosities") + "[" + std::to_string(i) + "]");
     if (const nlohmann::json* f = o.raw("fig3")) {
         JsonObject fo(*f, o.path_of("fig3"));
         fo.get("porosity", c.fig3.porosity);
@@ -47,6 +69,7 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
         fo.get("seed", c.fig3.seed);
         fo.finish();
         require(porosity_ok(c.fig3.porosity), fo.path_of("porosity"), "in (0, 1)");
+        check_medium(c.fig3.porosity, true, c, fo.path_of("porosity"));
         require(c.fig3.droplets >= 0 && c.fig3.droplets <= 100000, fo.path_of("droplets"), "an integer in [0, 100000]");
     }
     if (const nlohmann::json* f = o.raw("fig5")) {
@@ -57,6 +80,7 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
         fo.finish();
         require(c.fig5.porosity == 0.0 || porosity_ok(c.fig5.porosity), fo.path_of("porosity"), "0 (skip) or in (0, 1)");
         require(c.fig5.gap >= 0.0 && c.fig5.gap <= 10.0, fo.path_of("gap"), "in [0, 10]");
+        if (c.fig5.porosity > 0.0) check_medium(c.fig5.porosity, false, c, fo.path_of("porosity"));
     }
     if (const nlohmann::json* f = o.raw("sensitivity")) {
         JsonObject fo(*f, o.path_of("sensitivity"));
@@ -73,9 +97,18 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
         }
         fo.finish();
         require(porosity_ok(c.sensitivity.porosity), fo.path_of("porosity"), "in (0, 1)");
+        check_medium(c.sensitivity.porosity, true, c, fo.path_of("porosity"));
         require(c.sensitivity.media >= 0 && c.sensitivity.media <= 10000, fo.path_of("media"), "an integer in [0, 10000] (0: skip)");
         require(c.sensitivity.droplets >= 1 && c.sensitivity.droplets <= 100000, fo.path_of("droplets"), "an integer in [1, 100000]");
-        for (double dt : c.sensitivity.dt) require(dt > 0.0 && dt <= 1e-2, fo.path_of("dt"), "values in (0, 0.01]");
+        for (double dt : c.sensitivity.dt) {
+            SimParams p = c.params;  // each variant must be a valid parameter set (dt range, step limit)
+            p.dt = dt;
+            try {
+                p.validate();
+            } catch (const InputError& e) {
+                throw InputError(fo.path_of("dt"), "values " + e.problem());
+            }
+        }
     }
     o.finish();
     return c;

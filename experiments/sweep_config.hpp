@@ -14,6 +14,10 @@ namespace droptort {
 
 inline constexpr const char* kSweepSchema = "droptort.sweep/1";
 
+// The most droplets one sweep may simulate (porosities x media x droplets); every droplet's
+// row is kept for the figures. The paper's sweep is 10 x 200 x 200 = 400 000.
+inline constexpr double kMaxSweepDroplets = 1e7;
+
 struct SweepConfig {
     std::vector<double> porosities = {0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
     int media = 10;             // media per porosity

@@ -15,6 +15,7 @@ constexpr std::uint64_t kHeldOutStream = 0x4e1d0u;
 
 void RobustnessSettings::validate() const {
     if (starts < 1 || starts > 100000) throw InputError("robustness.starts", "must be an integer in [1, 100000]");
+    if (epsilons.size() > 100) throw InputError("robustness.epsilons", "must hold at most 100 values");
     for (double e : epsilons)
         if (!(std::isfinite(e) && e >= 0.0 && e <= 0.5)) throw InputError("robustness.epsilons", "values must be in [0, 0.5]");
 }

@@ -6,6 +6,7 @@ packages=(
   cmake g++ ninja-build pkg-config git
   libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev
+  clang-14 libclang-rt-14-dev
   "$@"
 )
 missing=()

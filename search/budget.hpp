@@ -8,6 +8,7 @@ namespace droptort {
 // (records of children reach the trace only when a run ends; these move at once).
 struct Progress {
     std::atomic<long> evaluations{0};
+    std::atomic<long> failed{0};  // evaluations whose simulation failed (NaN, blow-up)
     std::atomic<double> best{-1e300};
 };
 

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
+#include "core/input_error.hpp"
 #include "core/json_object.hpp"
 
 namespace droptort {
@@ -22,7 +24,8 @@ std::uint64_t hash_candidate(std::span<const double> x) {
 
 namespace {
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double num_of(const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); }
+// A number, or null for NaN / infinity (as written by num).
+double num_of(const nlohmann::json& j, const std::string& path) { return j.is_null() ? NAN : json_double(j, path); }
 }  // namespace
 
 nlohmann::json record_to_json(const EvalRecord& r) {
@@ -37,7 +40,7 @@ nlohmann::json record_to_json(const EvalRecord& r) {
 EvalRecord record_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
     EvalRecord r;
-    auto d = [&](const char* k) { return num_of(o.need(k)); };
+    auto d = [&](const char* k) { return num_of(o.need(k), o.path_of(k)); };
     o.get("i", r.index);
     o.get("s", r.stream);
     o.get("l", r.local);
@@ -54,7 +57,11 @@ EvalRecord record_from_json(const nlohmann::json& j, const std::string& where) {
     o.get("sf", r.e.stuck_fraction);
     o.get("fl", r.e.failed);
     o.get("n", r.e.steps);
-    r.e.touched_grains = o.need("tg").get<std::vector<int>>();
+    const nlohmann::json& tg = o.need("tg");
+    if (!tg.is_array()) throw InputError(o.path_of("tg"), "must be an array of grain indices");
+    for (std::size_t i = 0; i < tg.size(); ++i)
+        r.e.touched_grains.push_back(static_cast<int>(
+            json_integer(tg[i], o.path_of("tg") + "[" + std::to_string(i) + "]", 0, std::numeric_limits<int>::max())));
     o.finish();
     return r;
 }

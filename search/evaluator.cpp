@@ -58,6 +58,7 @@ void Evaluator::absorb(Evaluator& c) {
     std::size_t imp = 0;
     for (const EvalRecord& r : c.buffered_) {
         ++count_;
+        failed_ += r.e.failed > 0;
         EvalRecord out = r;
         out.index = count_;
         while (imp < c.improvements_.size() && c.improvements_[imp].index < r.local) ++imp;
@@ -78,8 +79,10 @@ void Evaluator::absorb(Evaluator& c) {
 void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
                         bool replayed) {
     ++count_;
+    failed_ += e.failed > 0;
     if (Progress* p = budget_.progress) {
         p->evaluations.fetch_add(1);
+        if (e.failed > 0) p->failed.fetch_add(1);
         double b = p->best.load();
         while (e.feasible && e.value > b && !p->best.compare_exchange_weak(b, e.value)) {
         }

@@ -41,6 +41,9 @@ public:
     bool stopped() const;           // no further evaluation will be served
     std::string stop_reason() const;
     long count() const { return count_; }
+    // Evaluations whose simulation failed (a droplet's state not finite, or a blow-up): they
+    // are infeasible (fitness 0), counted here, and the search goes on.
+    long failed() const { return failed_; }
     long remaining() const { return budget_.max_evaluations - count_; }
     double elapsed() const;         // seconds since the search started (with the offset)
     const Budget& budget() const { return budget_; }
@@ -76,6 +79,7 @@ private:
     double wall_offset_;
     int stream_ = 0;
     long count_ = 0;
+    long failed_ = 0;
     std::optional<Improvement> best_;
     std::vector<Improvement> improvements_;
     Sink sink_;

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (CMake preset `fuzz`: clang, ASan + UBSan) and runs each for a
+# short fixed time from its seed corpus (fuzz/corpus/<name>/, left unchanged).
+# Fails, naming the target and keeping the reproducer, on any crash, leak, hang or sanitizer report.
+# Usage: scripts/fuzz.sh [seconds per target, default 8] [target ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-8}"
+shift || true
+[ -f build/fuzz/build.ninja ] || cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j 2 >/dev/null
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && read -r -a targets <<<"$(tr ';' ' ' <build/fuzz/fuzz/targets.txt)"
+work="$(mktemp -d /tmp/droptort_fuzz.XXXXXX)"
+failed=()
+for t in "${targets[@]}"; do
+  mkdir -p "$work/$t"
+  log="$work/$t.log"
+  # New inputs go to the scratch corpus (first folder); the checked-in seeds are only read.
+  if build/fuzz/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+       -print_final_stats=1 -artifact_prefix="$work/$t-" "$work/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
+    echo "fuzz: $t ok ($runs inputs in ${seconds} s)"
+  else
+    failed+=("$t")
+    echo "fuzz: $t FAILED - log $log, reproducer:" "$work/$t"-* >&2
+    grep -E 'ERROR|SUMMARY|runtime error|terminate|deadly' "$log" | head -20 >&2 || tail -30 "$log" >&2
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: FAILED: ${failed[*]}" >&2
+  exit 1
+fi
+rm -rf "$work"
+echo "fuzz: all ${#targets[@]} targets passed"
