@@ -202,8 +202,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         const double t_begin = ev.elapsed();
         std::thread progress_line([&] {
             if (global.quiet) return;
-            while (!done) {
+            for (bool last = false; !last;) {  // at least one line, and a final one with the totals
                 for (int i = 0; i < 10 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                last = done;
                 const long n = progress.evaluations.load();
                 const double t = ev.elapsed(), best = progress.best.load();
                 const double rate = std::max(0L, n - replayed) / std::max(1e-9, t - t_begin);
@@ -228,10 +229,12 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         std::fclose(ck);
         std::fclose(tr);
         if (failure && !ev.best()) std::rethrow_exception(failure);
-        if (!ev.best())
+        if (!ev.best()) {
+            fs::rename(trace_partial, out / "trace.csv");  // what was evaluated, for the diagnosis
             throw std::runtime_error("no feasible layout was evaluated (every evaluation was rejected; " +
                                      std::to_string(ev.failed()) + " of " + std::to_string(ev.count()) +
-                                     " failed: NaN or blow-up, see trace.csv.partial)");
+                                     " failed: NaN or blow-up, see trace.csv)");
+        }
 
         // The best layout, replayed at the single middle start with its path for the picture.
         const Improvement& best = *ev.best();

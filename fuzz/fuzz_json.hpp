@@ -1,7 +1,7 @@
 #pragma once
 // The one libFuzzer harness of every droptort JSON loader (fuzz/fuzz_<loader>.cpp):
 // the input bytes are parsed as JSON and handed to the loader. Expected outcomes are a
-// parsed document, a JSON parse error, or droptort's InputError (bad input, one line naming
+// parsed document, a JSON parse error (a number overflow such as 1e999 included), or droptort's InputError (bad input, one line naming
 // the field). Anything else - another exception (std::terminate), a crash, a hang, a leak or
 // an AddressSanitizer / UndefinedBehaviorSanitizer report - is a bug libFuzzer reports.
 #include <unistd.h>
@@ -24,7 +24,7 @@ int load_json(const std::uint8_t* data, std::size_t size, Load load) {
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(data, data + size);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {  // parse_error, or out_of_range 406: 1e999
         return 0;
     }
     try {

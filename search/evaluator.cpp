@@ -101,7 +101,12 @@ void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::
     r.replayed = replayed;
     r.e = e;
     if (checkpoint_ && !replayed) checkpoint_(r);
-    if (stream_ > 0) buffered_.push_back(std::move(r));  // a child's trace goes through absorb()
+    if (stream_ > 0) {
+        // A child's trace goes through absorb(): kept until its run ends (about 100 bytes per
+        // evaluation), without the touched grains, which the trace does not show.
+        r.e.touched_grains = {};
+        buffered_.push_back(std::move(r));
+    }
     else if (sink_) sink_(r);
 }
 

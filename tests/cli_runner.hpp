@@ -18,6 +18,7 @@ namespace droptort::test {
 struct CliRun {
     int code;  // exit code, or 128 + signal
     std::string out, err;
+    double seconds_after_signal;  // run_and_signal*: from the signal to the exit; else 0
 };
 
 class CliTest : public ::testing::Test {
@@ -46,7 +47,7 @@ protected:
         const std::string cmd =
             std::string(DROPTORT_EXE) + " " + args + " >" + path("stdout") + " 2>" + path("stderr");
         const int status = std::system(cmd.c_str());
-        return {decode(status), slurp(path("stdout")), slurp(path("stderr"))};
+        return {decode(status), slurp(path("stdout")), slurp(path("stderr")), 0.0};
     }
     // Starts droptort in the background, sends 'sig' after 'after', and waits for it.
     CliRun run_and_signal(const std::string& args, std::chrono::milliseconds after, int sig) const {
@@ -74,9 +75,11 @@ protected:
         while (!ready() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
             std::this_thread::sleep_for(std::chrono::milliseconds(2));
         ::kill(pid, sig);
+        const auto t_signal = std::chrono::steady_clock::now();
         int status = 0;
         ::waitpid(pid, &status, 0);
-        return {decode(status), slurp(path("stdout")), slurp(path("stderr"))};
+        const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_signal).count();
+        return {decode(status), slurp(path("stdout")), slurp(path("stderr")), after};
     }
     // Bad input: exit 2, exactly one line on stderr naming 'needle'.
     void expect_one_line_error(const CliRun& r, const std::string& needle) const {

@@ -16,6 +16,7 @@ protected:
     void SetUp() override {
         CliTest::SetUp();
         ASSERT_EQ(run("generate --porosity 0.8 --seed 2 --out " + path("m.json")).code, 0);
+        write("b.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 2}})");
     }
     std::string search(const std::string& out, const std::string& extra) const {
         return "search --quiet --medium " + path("m.json") + " --out " + path(out) + " " + extra;
@@ -76,6 +77,25 @@ TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
     EXPECT_GT(best("t")["evaluations"].get<long>(), 1);
 }
 
+TEST_F(SearchCli, CtrlCInTheRobustSearchExitsPromptlyWithAValidBest) {
+    // Interrupted once 20 evaluations are checkpointed, with 8-start batches in flight.
+    const std::string ckpt = path("i/checkpoint.jsonl");
+    const CliRun r = run_and_signal_when(search("i", "--evaluations 100000000 --config " + path("b.json")),
+                                         [&] { return lines_in(ckpt) >= 21; }, SIGINT);
+    EXPECT_EQ(r.code, 130) << r.err;
+    EXPECT_LT(r.seconds_after_signal, 10.0) << "hang guard: Ctrl-C must end the search";
+    ASSERT_TRUE(fs::exists(path("i/best.json"))) << r.err;
+    const json b = best("i");
+    EXPECT_EQ(b["schema"], "droptort.best/1");
+    EXPECT_EQ(b["stop_reason"], "interrupted");
+    EXPECT_GE(b["evaluations"].get<long>(), 20);
+    EXPECT_TRUE(b["value"].is_number());
+    EXPECT_EQ(b["robustness"].size(), 3u);
+    EXPECT_EQ(trace("i").size(), static_cast<std::size_t>(b["evaluations"].get<long>()) + 1);
+    for (const auto& e : fs::directory_iterator(path("i")))
+        EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 TEST_F(SearchCli, CtrlCStopsAndKeepsTheBest) {
     const CliRun r = run_and_signal(search("c", "--objective single --evaluations 100000000"),
                                     std::chrono::milliseconds(1500), SIGINT);
@@ -95,14 +115,17 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
     EXPECT_EQ(best("part")["best_evaluation"], best("full")["best_evaluation"]);
     EXPECT_EQ(trace("part"), trace("full"));
-    // Killed outright at several moments, then continued.
-    // Killed once 100 and once 350 evaluations are checkpointed (header line + records).
-    for (long at : {101, 351}) {
+    // Killed outright at several moments, then continued: once 1, 37, 100, 350 and 555
+    // evaluations are checkpointed (header line + records), and once all 600 are, while the
+    // held-out report and the outputs are being written (best.json may or may not exist
+    // then, but is never half-written).
+    for (long at : {2, 38, 101, 351, 556, 601}) {
         const std::string out = "kill" + std::to_string(at);
         const std::string ckpt = path(out + "/checkpoint.jsonl");
         const CliRun killed = run_and_signal_when(search(out, opts), [&] { return lines_in(ckpt) >= at; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
-        ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
+        if (at < 601) ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
+        if (fs::exists(path(out + "/best.json"))) EXPECT_EQ(best(out)["value"], best("full")["value"]);
         ASSERT_TRUE(fs::exists(path(out + "/checkpoint.jsonl")));
         const CliRun r = run("search --quiet --out " + path(out) + " --resume");
         ASSERT_EQ(r.code, 0) << r.err;
@@ -141,6 +164,54 @@ TEST_F(SearchCli, BadConfigsExit2NamingTheField) {
     EXPECT_FALSE(fs::exists(path("x/best.json")));
     ASSERT_EQ(run(search("y", "--objective single --evaluations 3")).code, 0);
     expect_one_line_error(run(search("y", "--objective single --evaluations 3")), "already holds a search");
+}
+
+TEST_F(SearchCli, HandEditedCheckpointLinesAreInputErrors) {
+    ASSERT_EQ(run(search("h", "--objective single --evaluations 3")).code, 0);
+    const std::string ckpt = path("h/checkpoint.jsonl");
+    std::istringstream in(slurp(ckpt));
+    std::string header, record;
+    std::getline(in, header);
+    std::getline(in, record);
+    auto with_key = [&](const std::string& key, const std::string& value) {
+        json j = json::parse(record);
+        j[key] = json::parse(value);
+        return header + "\n" + j.dump() + "\n";
+    };
+    const std::pair<std::string, std::string> cases[] = {
+        {"[1]\n" + record + "\n", "is not a droptort checkpoint"},  // was an uncaught type error (exit 1)
+        {with_key("v", "\"high\""), "checkpoint.jsonl:2.v: must be a number"},
+        {with_key("tg", "[-1]"), "checkpoint.jsonl:2.tg[0]: must be an integer in [0"},
+        {with_key("tg", "{}"), "checkpoint.jsonl:2.tg: must be an array"},  // was an uncaught type error
+        {with_key("i", "1.5"), "checkpoint.jsonl:2.i: must be an integer"},
+        {with_key("colour", "1"), "checkpoint.jsonl:2.colour: unknown key"},
+    };
+    for (const auto& [text, needle] : cases) {
+        write("h/checkpoint.jsonl", text);
+        expect_one_line_error(run("search --quiet --out " + path("h") + " --resume --evaluations 5"), needle);
+    }
+}
+
+TEST_F(SearchCli, FailedEvaluationsAreCountedAndTheSearchGoesOn) {
+    // A time step 50 times the default blows droplets up (area or NaN): each such evaluation
+    // is infeasible and counted, and the search spends its whole budget.
+    write("unstable.json", R"({"optimizer": "random-search", "objective": {"kind": "single"},
+                               "params": {"dt": 1e-3}, "budget": {"evaluations": 16}})");
+    const CliRun r = run("search --medium " + path("m.json") + " --out " + path("u") + " --config " + path("unstable.json"));
+    std::vector<std::string> rows = trace("u");
+    ASSERT_EQ(rows.size(), 17u) << r.err;  // header + every evaluation of the budget
+    long failed = 0;
+    for (std::size_t k = 1; k < rows.size(); ++k) failed += rows[k].find(",failed,") != std::string::npos;
+    EXPECT_GT(failed, 0);
+    if (r.code == 0) {
+        EXPECT_EQ(best("u")["failed_evaluations"].get<long>(), failed);
+        EXPECT_NE(r.out.find(std::to_string(failed) + " failed"), std::string::npos) << r.out;
+    } else {
+        // Nothing feasible: a runtime failure that says how many evaluations failed.
+        EXPECT_EQ(r.code, 1);
+        EXPECT_NE(r.err.find(std::to_string(failed) + " of 16 failed"), std::string::npos) << r.err;
+    }
+    EXPECT_NE(r.err.find("failed)"), std::string::npos) << "the progress line counts failures: " << r.err;
 }
 
 TEST_F(SearchCli, OptimizersListsEveryName) {

@@ -59,17 +59,70 @@ TEST_F(SweepCli, OneAndTwoThreadsGiveIdenticalOutput) {
 
 TEST_F(SweepCli, ResumedSweepEqualsAnUninterruptedOne) {
     ASSERT_EQ(run("sweep --quiet --config " + path("medium.json") + " --out " + path("full")).code, 0);
-    // Killed once a third of the 120 media are checkpointed.
-    const std::string ckpt = path("part/checkpoint.jsonl");
-    const CliRun killed = run_and_signal_when("sweep --quiet --config " + path("medium.json") + " --out " + path("part"),
-                                              [&] { return lines_in(ckpt) >= 40; }, SIGKILL);
-    ASSERT_EQ(killed.code, 128 + SIGKILL);
-    ASSERT_FALSE(fs::exists(path("part/summary.json"))) << "the sweep finished before the kill";
-    const CliRun r = run("sweep --quiet --config " + path("medium.json") + " --out " + path("part"));
+    // Killed once 1, 20, 40, 70 and 100 of the 120 media are checkpointed; the first part is
+    // killed twice (at 20, then again at 70 while resuming).
+    for (const std::vector<long>& kills : std::vector<std::vector<long>>{{1}, {20, 70}, {40}, {100}}) {
+        const std::string out = "part" + std::to_string(kills.front());
+        const std::string ckpt = path(out + "/checkpoint.jsonl");
+        const std::string cmd = "sweep --quiet --config " + path("medium.json") + " --out " + path(out);
+        for (long at : kills) {
+            const CliRun killed = run_and_signal_when(cmd, [&] { return lines_in(ckpt) >= at; }, SIGKILL);
+            ASSERT_EQ(killed.code, 128 + SIGKILL);
+            ASSERT_FALSE(fs::exists(path(out + "/summary.json"))) << "the sweep finished before the kill at " << at;
+        }
+        const CliRun r = run(cmd);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(slurp(path(out + "/fig4/droplets.csv")), slurp(path("full/fig4/droplets.csv"))) << out;
+        EXPECT_EQ(summary(out)["per_porosity"], summary("full")["per_porosity"]) << out;
+        EXPECT_EQ(summary(out)["fits"], summary("full")["fits"]) << out;
+    }
+}
+
+TEST_F(SweepCli, HandEditedCheckpointLinesAreInputErrors) {
+    const std::string cmd = "sweep --quiet --config " + path("tiny.json") + " --out " + path("h");
+    ASSERT_EQ(run(cmd).code, 0);
+    const std::string ckpt = path("h/checkpoint.jsonl");
+    const std::string good = slurp(ckpt);
+    const std::string first = good.substr(0, good.find('\n'));
+    auto edited = [&](const std::string& from, const std::string& to) {
+        std::string line = first;
+        const auto p = line.find(from);
+        EXPECT_NE(p, std::string::npos) << from;
+        return line.replace(p, from.size(), to) + "\n";
+    };
+    auto with_key = [&](const std::string& key, const std::string& value) {
+        json j = json::parse(first);
+        j[key] = json::parse(value);
+        return j.dump() + "\n";
+    };
+    // A porosity index outside the config (was an out-of-bounds write), a medium index, a
+    // repeated medium, a droplet row of the wrong shape or type.
+    const std::pair<std::string, std::string> cases[] = {
+        {with_key("i", "99"), ".i: must be a porosity index in [0, 1]"},
+        {with_key("j", "-7"), ".j: must be a medium index in [0, 2]"},
+        {with_key("i", "\"0\""), ".i: must be an integer"},
+        {first + "\n" + first + "\n", "repeats medium"},
+        {edited("[\"", "[7,\""), "droplets[0]: must be an array of 9 values"},
+        {edited("\"droplets\":[", "\"droplets\":[[1,2,3,4,5,6,7,8,9],"), "droplets[0][0]: must be \"exited\""},
+    };
+    for (const auto& [text, needle] : cases) {
+        write("h/checkpoint.jsonl", text);
+        expect_one_line_error(run(cmd), needle);
+    }
+}
+
+TEST_F(SweepCli, UnstableParametersGiveFailedDropletsNotNaN) {
+    write("unstable.json", R"({"porosities": [0.8], "media": 2, "droplets": 3, "params": {"dt": 1e-3},
+        "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})");
+    const CliRun r = run("sweep --quiet --config " + path("unstable.json") + " --out " + path("u"));
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(slurp(path("part/fig4/droplets.csv")), slurp(path("full/fig4/droplets.csv")));
-    EXPECT_EQ(summary("part")["per_porosity"], summary("full")["per_porosity"]);
-    EXPECT_EQ(summary("part")["fits"], summary("full")["fits"]);
+    const json p = summary("u")["per_porosity"][0];
+    EXPECT_EQ(p["droplets"], 6);
+    EXPECT_GT(p["failed"].get<long>(), 0);
+    EXPECT_EQ(p["exited"].get<long>() + p["stuck"].get<long>() + p["failed"].get<long>(), 6);
+    // No NaN reaches the summary: a porosity without exited droplets has a null mean.
+    EXPECT_TRUE(p["mean_tortuosity"].is_null() || p["mean_tortuosity"].is_number());
+    EXPECT_EQ(slurp(path("u/summary.json")).find("NaN"), std::string::npos);
 }
 
 TEST_F(SweepCli, BadConfigsAndAnotherSweepInTheFolder) {
