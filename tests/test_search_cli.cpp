@@ -124,8 +124,11 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
         const std::string ckpt = path(out + "/checkpoint.jsonl");
         const CliRun killed = run_and_signal_when(search(out, opts), [&] { return lines_in(ckpt) >= at; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
-        if (at < 601) ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
-        if (fs::exists(path(out + "/best.json"))) EXPECT_EQ(best(out)["value"], best("full")["value"]);
+        if (at < 601) {
+            ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
+        } else if (fs::exists(path(out + "/best.json"))) {
+            EXPECT_EQ(best(out)["value"], best("full")["value"]);  // complete if it is there at all
+        }
         ASSERT_TRUE(fs::exists(path(out + "/checkpoint.jsonl")));
         const CliRun r = run("search --quiet --out " + path(out) + " --resume");
         ASSERT_EQ(r.code, 0) << r.err;

@@ -112,16 +112,17 @@ TEST_F(SweepCli, HandEditedCheckpointLinesAreInputErrors) {
 }
 
 TEST_F(SweepCli, UnstableParametersGiveFailedDropletsNotNaN) {
-    write("unstable.json", R"({"porosities": [0.8], "media": 2, "droplets": 3, "params": {"dt": 1e-3},
+    // Damping far beyond the explicit integrator's stability limit: the ring blows up in a few steps.
+    write("unstable.json", R"({"porosities": [0.8], "media": 2, "droplets": 3, "params": {"kd": 1e7},
         "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})");
     const CliRun r = run("sweep --quiet --config " + path("unstable.json") + " --out " + path("u"));
     ASSERT_EQ(r.code, 0) << r.err;
     const json p = summary("u")["per_porosity"][0];
     EXPECT_EQ(p["droplets"], 6);
-    EXPECT_GT(p["failed"].get<long>(), 0);
+    EXPECT_EQ(p["failed"].get<long>(), 6);
     EXPECT_EQ(p["exited"].get<long>() + p["stuck"].get<long>() + p["failed"].get<long>(), 6);
     // No NaN reaches the summary: a porosity without exited droplets has a null mean.
-    EXPECT_TRUE(p["mean_tortuosity"].is_null() || p["mean_tortuosity"].is_number());
+    EXPECT_TRUE(p["mean_tortuosity"].is_null());
     EXPECT_EQ(slurp(path("u/summary.json")).find("NaN"), std::string::npos);
 }
 
