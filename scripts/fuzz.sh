@@ -7,11 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-8}"
 shift || true
-[ -f build/fuzz/build.ninja ] || cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j 2 >/dev/null
+work="$(mktemp -d /tmp/droptort_fuzz.XXXXXX)"
+# The build's output only on failure (clang's vectorizer remarks on the -O1 kernel are noise).
+{ [ -f build/fuzz/build.ninja ] || cmake --preset fuzz; } >"$work/build.log" 2>&1 &&
+  cmake --build --preset fuzz -j 2 >>"$work/build.log" 2>&1 ||
+  { tail -40 "$work/build.log" >&2; echo "fuzz: FAILED to build (log $work/build.log)" >&2; exit 1; }
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && read -r -a targets <<<"$(tr ';' ' ' <build/fuzz/fuzz/targets.txt)"
-work="$(mktemp -d /tmp/droptort_fuzz.XXXXXX)"
 failed=()
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
