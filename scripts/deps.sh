@@ -4,9 +4,9 @@
 set -euo pipefail
 packages=(
   cmake g++ ninja-build pkg-config git
+  clang-14 libclang-rt-14-dev
   libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev
-  clang-14 libclang-rt-14-dev
   "$@"
 )
 missing=()
