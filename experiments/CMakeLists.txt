@@ -1,9 +1,10 @@
 add_library(droptort_experiments STATIC
   best_file.cpp file_io.cpp fits.cpp generate_command.cpp medium_options.cpp render.cpp
-  search_checkpoint.cpp search_command.cpp search_config.cpp simulate_command.cpp sweep.cpp sweep_command.cpp sweep_config.cpp
+  search_command.cpp search_config.cpp simulate_command.cpp sweep.cpp sweep_command.cpp sweep_config.cpp
   version.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
+target_sources(droptort_experiments PRIVATE search_checkpoint.cpp)
 target_compile_definitions(droptort_experiments PRIVATE
   DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
 
