@@ -8,7 +8,7 @@
 
 namespace droptort {
 
-inline constexpr const char* kCheckpointSchema = "droptort.checkpoint/1";
+inline constexpr const char* kSearchCheckpointSchema = "droptort.checkpoint/1";
 
 // The records after the header line. A torn last line (a killed writer) is cut off the file;
 // a hand-edited line that is not a record is an InputError naming the file and line.

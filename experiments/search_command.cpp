@@ -180,7 +180,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         const bool need_header = !fs::exists(ckpt) || fs::file_size(ckpt) == 0 || !f->resume;
         std::FILE* ck = std::fopen(ckpt.c_str(), f->resume ? "ab" : "wb");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
-        if (need_header) std::fprintf(ck, "{\"schema\":\"%s\"}\n", kCheckpointSchema);
+        if (need_header) std::fprintf(ck, "{\"schema\":\"%s\"}\n", kSearchCheckpointSchema);
         const fs::path trace_partial = out / "trace.csv.partial";
         std::FILE* tr = std::fopen(trace_partial.c_str(), "wb");
         if (!tr) throw std::runtime_error("cannot write '" + trace_partial.string() + "'");
