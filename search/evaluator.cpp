@@ -54,9 +54,62 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     return c;
 }
 
+namespace {
+
+// The fields of an EvalRecord the trace needs, as written to a child's spill file (followed
+// by the status text).
+struct SpilledRecord {
+    long index, local, steps;
+    int stream, failed;
+    double wall, best, value, fitness, tortuosity, porosity, violation, stuck_fraction;
+    std::uint64_t hash;
+    bool feasible, replayed;
+    std::uint32_t status_length;
+};
+
+}  // namespace
+
+void Evaluator::spill(const EvalRecord& r) {
+    if (!spilled_) spilled_.reset(std::tmpfile());
+    if (!spilled_) throw std::runtime_error("cannot create a temporary file for a multi-start run's trace");
+    const Evaluation& e = r.e;
+    const SpilledRecord s{r.index,      r.local,       e.steps,          r.stream,         e.failed,
+                          r.wall,       r.best,        e.value,          e.fitness,        e.tortuosity,
+                          e.porosity,   e.violation,   e.stuck_fraction, r.hash,           e.feasible,
+                          r.replayed,   static_cast<std::uint32_t>(e.status.size())};
+    if (std::fwrite(&s, sizeof s, 1, spilled_.get()) != 1 ||
+        std::fwrite(e.status.data(), 1, e.status.size(), spilled_.get()) != e.status.size())
+        throw std::runtime_error("cannot write a multi-start run's trace to its temporary file");
+    ++spilled_count_;
+}
+
 void Evaluator::absorb(Evaluator& c) {
     std::size_t imp = 0;
-    for (const EvalRecord& r : c.buffered_) {
+    if (c.spilled_) std::rewind(c.spilled_.get());
+    for (long n = 0; n < c.spilled_count_; ++n) {
+        SpilledRecord s;
+        EvalRecord r;
+        if (std::fread(&s, sizeof s, 1, c.spilled_.get()) != 1)
+            throw std::runtime_error("cannot read a multi-start run's trace back");
+        r.e.status.resize(s.status_length);
+        if (s.status_length && std::fread(r.e.status.data(), 1, s.status_length, c.spilled_.get()) != s.status_length)
+            throw std::runtime_error("cannot read a multi-start run's trace back");
+        r.index = s.index;
+        r.local = s.local;
+        r.stream = s.stream;
+        r.wall = s.wall;
+        r.hash = s.hash;
+        r.best = s.best;
+        r.replayed = s.replayed;
+        r.e.steps = s.steps;
+        r.e.failed = s.failed;
+        r.e.value = s.value;
+        r.e.fitness = s.fitness;
+        r.e.tortuosity = s.tortuosity;
+        r.e.porosity = s.porosity;
+        r.e.violation = s.violation;
+        r.e.stuck_fraction = s.stuck_fraction;
+        r.e.feasible = s.feasible;
         ++count_;
         failed_ += r.e.failed > 0;
         EvalRecord out = r;
@@ -73,7 +126,8 @@ void Evaluator::absorb(Evaluator& c) {
         out.best = best_ ? best_->e.value : NAN;
         if (sink_) sink_(out);
     }
-    c.buffered_.clear();
+    c.spilled_.reset();
+    c.spilled_count_ = 0;
 }
 
 void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
@@ -101,12 +155,7 @@ void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::
     r.replayed = replayed;
     r.e = e;
     if (checkpoint_ && !replayed) checkpoint_(r);
-    if (stream_ > 0) {
-        // A child's trace goes through absorb(): kept until its run ends (about 100 bytes per
-        // evaluation), without the touched grains, which the trace does not show.
-        r.e.touched_grains = {};
-        buffered_.push_back(std::move(r));
-    }
+    if (stream_ > 0) spill(r);  // a child's trace goes through absorb()
     else if (sink_) sink_(r);
 }
 

@@ -4,7 +4,9 @@
 // enforces the budget. Results never depend on thread count or scheduling: a batch is
 // simulated in parallel but accounted for in candidate order.
 #include <chrono>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +73,12 @@ public:
 private:
     void account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
                  bool replayed);
+    // A child's records wait in an anonymous temporary file until absorb(), so a long
+    // multi-start run keeps no per-evaluation memory (the trace shows no touched grains).
+    void spill(const EvalRecord& r);
+    struct FileCloser {
+        void operator()(std::FILE* f) const { std::fclose(f); }
+    };
     bool over_time() const;
 
     const Objective& objective_;
@@ -87,7 +95,8 @@ private:
     std::vector<EvalRecord> replay_;        // this stream's records, in local order
     std::size_t replay_pos_ = 0;
     std::vector<EvalRecord> child_replay_;  // other streams' records
-    std::vector<EvalRecord> buffered_;      // a child's records until absorbed
+    std::unique_ptr<std::FILE, FileCloser> spilled_;  // a child's records until absorbed
+    long spilled_count_ = 0;
     std::optional<Evaluation> start_;
 };
 
