@@ -4,7 +4,9 @@
 // enforces the budget. Results never depend on thread count or scheduling: a batch is
 // simulated in parallel but accounted for in candidate order.
 #include <chrono>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +43,9 @@ public:
     bool stopped() const;           // no further evaluation will be served
     std::string stop_reason() const;
     long count() const { return count_; }
+    // Evaluations whose simulation failed (a droplet's state not finite, or a blow-up): they
+    // are infeasible (fitness 0), counted here, and the search goes on.
+    long failed() const { return failed_; }
     long remaining() const { return budget_.max_evaluations - count_; }
     double elapsed() const;         // seconds since the search started (with the offset)
     const Budget& budget() const { return budget_; }
@@ -68,6 +73,12 @@ public:
 private:
     void account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
                  bool replayed);
+    // A child's records wait in an anonymous temporary file until absorb(), so a long
+    // multi-start run keeps no per-evaluation memory (the trace shows no touched grains).
+    void spill(const EvalRecord& r);
+    struct FileCloser {
+        void operator()(std::FILE* f) const { std::fclose(f); }
+    };
     bool over_time() const;
 
     const Objective& objective_;
@@ -76,6 +87,7 @@ private:
     double wall_offset_;
     int stream_ = 0;
     long count_ = 0;
+    long failed_ = 0;
     std::optional<Improvement> best_;
     std::vector<Improvement> improvements_;
     Sink sink_;
@@ -83,7 +95,8 @@ private:
     std::vector<EvalRecord> replay_;        // this stream's records, in local order
     std::size_t replay_pos_ = 0;
     std::vector<EvalRecord> child_replay_;  // other streams' records
-    std::vector<EvalRecord> buffered_;      // a child's records until absorbed
+    std::unique_ptr<std::FILE, FileCloser> spilled_;  // a child's records until absorbed
+    long spilled_count_ = 0;
     std::optional<Evaluation> start_;
 };
 

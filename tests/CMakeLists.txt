@@ -6,6 +6,7 @@ add_executable(droptort_tests
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>")
 add_dependencies(droptort_tests droptort)
+target_sources(droptort_tests PRIVATE test_hostile_inputs.cpp)
 include(GoogleTest)
 gtest_discover_tests(droptort_tests DISCOVERY_TIMEOUT 60)
 
