@@ -4,7 +4,7 @@ add_library(droptort_experiments STATIC
   version.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
-target_sources(droptort_experiments PRIVATE search_checkpoint.cpp)
+target_sources(droptort_experiments PRIVATE search_checkpoint.cpp compare_checkpoint.cpp)
 target_compile_definitions(droptort_experiments PRIVATE
   DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
 

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/input_error.hpp"
+#include "experiments/compare_checkpoint.hpp"
 #include "core/json_io.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/compare.hpp"
@@ -25,8 +26,6 @@ namespace droptort {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr const char* kCheckpointSchema = "droptort.compare-checkpoint/1";
 
 std::atomic<bool> g_interrupted{false};
 
@@ -94,20 +93,14 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
 
         // Finished runs from the checkpoint (a torn last line is dropped).
         const std::vector<RunKey> keys = compare_runs(c);
+        CompareCheckpoint saved_runs = read_compare_checkpoint(ckpt, keys.size());
         std::vector<RunResult> results(keys.size());
         std::vector<char> done(keys.size(), 0);
-        const auto lines = read_json_lines_truncating(ckpt);
-        if (!lines.empty() && lines.front().value("schema", "") != kCheckpointSchema)
-            throw InputError("--out",
-                             "'" + ckpt.string() + "' is not a droptort compare checkpoint");
-        for (std::size_t n = 1; n < lines.size(); ++n) {
-            RunResult r = run_from_json(lines[n], ckpt.string() + ":" + std::to_string(n + 1));
-            if (r.run < 0 || r.run >= static_cast<int>(keys.size()))
-                throw InputError(
-                    "--out", ckpt.string() + ":" + std::to_string(n + 1) + ": run id out of range");
-            done[static_cast<std::size_t>(r.run)] = 1;
-            results[static_cast<std::size_t>(r.run)] = std::move(r);
-        }
+        for (std::size_t i = 0; i < keys.size(); ++i)
+            if (saved_runs.runs[i]) {
+                done[i] = 1;
+                results[i] = std::move(*saved_runs.runs[i]);
+            }
         std::vector<RunKey> todo;
         for (const RunKey& k : keys)
             if (!done[static_cast<std::size_t>(k.run)]) todo.push_back(k);
@@ -118,8 +111,8 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
 
         std::FILE* ck = std::fopen(ckpt.c_str(), "ab");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
-        if (lines.empty()) {
-            std::fprintf(ck, "{\"schema\":\"%s\"}\n", kCheckpointSchema);
+        if (!saved_runs.has_header) {
+            std::fprintf(ck, "{\"schema\":\"%s\"}\n", kCompareCheckpointSchema);
             std::fflush(ck);
         }
 

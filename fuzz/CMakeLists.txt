@@ -1,10 +1,9 @@
 # libFuzzer targets, one per JSON loader: fuzz_<name>.cpp with seeds in corpus/<name>/.
 # A new loader is one more name here, its fuzz_<name>.cpp (one DROPTORT_FUZZ_JSON line) and
 # a seed folder; scripts/fuzz.sh runs every target listed here.
-# compare_config (fuzz_compare_config.cpp, seeds ready) joins this list once branch compare's
-# experiments/compare_config.hpp is merged in.
 set(DROPTORT_FUZZ_TARGETS
-  medium params search_config sweep_config best_file eval_record search_checkpoint sweep_checkpoint)
+  medium params search_config sweep_config best_file eval_record search_checkpoint sweep_checkpoint
+  compare_config compare_checkpoint)
 foreach(name ${DROPTORT_FUZZ_TARGETS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE droptort_experiments)

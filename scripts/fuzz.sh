@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (CMake preset `fuzz`: clang, ASan + UBSan) and runs each for a
+# Builds the libFuzzer targets (part of the `debug` preset: clang, ASan + UBSan) and runs each for a
 # short fixed time from its seed corpus (fuzz/corpus/<name>/, left unchanged).
 # Fails, naming the target and keeping the reproducer, on any crash, leak, hang or sanitizer report.
 # Usage: scripts/fuzz.sh [seconds per target, default 8] [target ...]
@@ -9,17 +9,17 @@ seconds="${1:-8}"
 shift || true
 work="$(mktemp -d /tmp/droptort_fuzz.XXXXXX)"
 # The build's output only on failure (clang's vectorizer remarks on the -O1 kernel are noise).
-{ [ -f build/fuzz/build.ninja ] || cmake --preset fuzz; } >"$work/build.log" 2>&1 &&
-  cmake --build --preset fuzz -j 2 >>"$work/build.log" 2>&1 ||
+{ [ -f build/debug/build.ninja ] || cmake --preset debug; } >"$work/build.log" 2>&1 &&
+  cmake --build --preset debug -j "${DROPTORT_JOBS:-2}" >>"$work/build.log" 2>&1 ||
   { tail -40 "$work/build.log" >&2; echo "fuzz: FAILED to build (log $work/build.log)" >&2; exit 1; }
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && read -r -a targets <<<"$(tr ';' ' ' <build/fuzz/fuzz/targets.txt)"
+[ ${#targets[@]} -eq 0 ] && read -r -a targets <<<"$(tr ';' ' ' <build/debug/fuzz/targets.txt)"
 failed=()
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
   log="$work/$t.log"
   # New inputs go to the scratch corpus (first folder); the checked-in seeds are only read.
-  if build/fuzz/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+  if build/debug/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
        -print_final_stats=1 -artifact_prefix="$work/$t-" "$work/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
     echo "fuzz: $t ok ($runs inputs in ${seconds} s)"

@@ -2,6 +2,7 @@
 // consistency of the summary with runs.csv, thread-count independence, resume, bad configs).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -272,10 +273,11 @@ TEST_F(CompareCli, ResumeRunsOnlyTheMissingRuns) {
     fs::create_directories(path("part"));
     fs::copy_file(path("full/config.json"), path("part/config.json"));
     std::istringstream in(slurp(path("full/checkpoint.jsonl")));
-    std::string line, kept;
+    std::string line, kept, marked;
     for (int n = 0; n < 4 && std::getline(in, line); ++n) {
         if (n == 1) {  // mark a finished run: a resume must reuse it, not run it again
             json j = json::parse(line);
+            marked = std::to_string(j["run"].get<int>());  // runs finish, and are logged, in any order
             j["wall_seconds"] = 12345.5;
             line = j.dump();
         }
@@ -290,7 +292,9 @@ TEST_F(CompareCli, ResumeRunsOnlyTheMissingRuns) {
     EXPECT_EQ(lines_in(path("part/checkpoint.jsonl")), 9);
     EXPECT_EQ(slurp(path("part/checkpoint.jsonl")).substr(0, kept.size()), kept);
     const auto runs = csv_rows(slurp(path("part/runs.csv")));
-    EXPECT_EQ(runs[1].back(), "12345.500");
+    const auto row = std::find_if(runs.begin(), runs.end(), [&](const auto& r) { return r[0] == marked; });
+    ASSERT_NE(row, runs.end()) << "run " << marked;
+    EXPECT_EQ(row->back(), "12345.500");
     expect_same_outputs("part", "full");
     // --resume alone continues from the saved config (nothing left to run).
     const CliRun again = run("compare --resume --out " + path("part"));

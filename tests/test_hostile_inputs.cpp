@@ -100,6 +100,20 @@ std::vector<std::pair<std::string, std::string>> hostile_files() {
         {"w_schema.json", R"({"schema": "droptort.search/1"})"},
         {"w_infinity.json", R"({"porosities": [Infinity]})"},
         {"w_key.json", R"({"fig3": {"colour": 1}})"},
+        // compare configs
+        {"c_malformed.json", R"({"optimizers": [)"},
+        {"c_nan.json", R"({"budget": {"evaluations": NaN}})"},
+        {"c_key.json", R"({"budget": {"evaluations": 10, "seconds": 5}})"},
+        {"c_optimizer.json", R"({"optimizers": [{"name": "nlopt:LN_FOO"}]})"},
+        {"c_setting.json", R"({"optimizers": [{"name": "pagmo:cmaes", "settings": {"sigma0": 0}}]})"},
+        {"c_seeds.json", R"({"seeds": 0})"},
+        {"c_instances.json", R"({"instances": {"count": 2, "porosity": 1.5}})"},
+        {"c_radius.json", R"({"instances": {"radius": -0.05}})"},
+        {"c_np.json", R"({"params": {"np": 2}})"},
+        {"c_budget.json", R"({"budget": {"evaluations": 1e999}})"},
+        {"c_objective.json", R"({"objectives": [{"kind": "robust", "starts": 0}]})"},
+        {"c_tiny.json", R"({"optimizers": [{"name": "random-search"}], "objectives": [{"kind": "single"}],
+                            "instances": {"count": 1}, "seeds": 1, "budget": {"evaluations": 2}})"},
         {"tiny_sweep.json", R"({"porosities": [0.8], "media": 1, "droplets": 1, "fig3": {"droplets": 0},
                               "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})"},
     };
@@ -205,7 +219,21 @@ const HostileCase kCases[] = {
     {"sweep --config {d}/tiny_sweep.json --out {d}/a_file/w", "--out: cannot create folder"},
     // optimizers
     {"optimizers --bogus", "bogus"},
-    // compare (droptort.compare/1): cases go here when the compare command lands.
+    // compare
+    {"compare --config {d}/c_malformed.json --out {d}/out/c", "not valid JSON"},
+    {"compare --config {d}/c_nan.json --out {d}/out/c", "not valid JSON"},
+    {"compare --config {d}/c_key.json --out {d}/out/c", "budget.seconds: unknown key"},
+    {"compare --config {d}/c_optimizer.json --out {d}/out/c", "optimizers[0]"},
+    {"compare --config {d}/c_setting.json --out {d}/out/c", "optimizers[0].settings.sigma0: must be in"},
+    {"compare --config {d}/c_seeds.json --out {d}/out/c", "seeds: must be an integer in [1, 10000]"},
+    {"compare --config {d}/c_instances.json --out {d}/out/c", "instances.porosity"},
+    {"compare --config {d}/c_radius.json --out {d}/out/c", "instances.radius"},
+    {"compare --config {d}/c_np.json --out {d}/out/c", "params.np: must be an integer in [3, 4096]"},
+    {"compare --config {d}/c_budget.json --out {d}/out/c", "number overflow parsing '1e999'"},
+    {"compare --config {d}/c_objective.json --out {d}/out/c", "objectives[0].starts"},
+    {"compare --config {d} --out {d}/out/c", "--config: cannot read"},
+    {"compare --config {d}/missing.json --out {d}/out/c", "--config: cannot read"},
+    {"compare --config {d}/c_tiny.json --out {d}/a_file/c", "--out"},
 };
 
 class HostileInputs : public test::CliTest {
