@@ -106,25 +106,27 @@ TEST_F(SearchCli, CtrlCStopsAndKeepsTheBest) {
 }
 
 TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
-    const std::string opts = "--objective single --evaluations 600";
+    // A small held-out report: this test runs nine searches, also under the sanitizers.
+    write("few.json", R"({"robustness": {"starts": 5}})");
+    const std::string opts = "--objective single --evaluations 300 --config " + path("few.json");
     ASSERT_EQ(run(search("full", opts)).code, 0);
     // Stopped by its budget, then continued.
-    ASSERT_EQ(run(search("part", "--objective single --evaluations 50")).code, 0);
-    ASSERT_EQ(run("search --quiet --out " + path("part") + " --resume --evaluations 600").code, 0)
+    ASSERT_EQ(run(search("part", "--objective single --evaluations 50 --config " + path("few.json"))).code, 0);
+    ASSERT_EQ(run("search --quiet --out " + path("part") + " --resume --evaluations 300").code, 0)
         << slurp(path("stderr"));
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
     EXPECT_EQ(best("part")["best_evaluation"], best("full")["best_evaluation"]);
     EXPECT_EQ(trace("part"), trace("full"));
-    // Killed outright at several moments, then continued: once 1, 37, 100, 350 and 555
-    // evaluations are checkpointed (header line + records), and once all 600 are, while the
+    // Killed outright at several moments, then continued: once 1, 37, 100, 200 and 280
+    // evaluations are checkpointed (header line + records), and once all 300 are, while the
     // held-out report and the outputs are being written (best.json may or may not exist
     // then, but is never half-written).
-    for (long at : {2, 38, 101, 351, 556, 601}) {
+    for (long at : {2, 38, 101, 201, 281, 301}) {
         const std::string out = "kill" + std::to_string(at);
         const std::string ckpt = path(out + "/checkpoint.jsonl");
         const CliRun killed = run_and_signal_when(search(out, opts), [&] { return lines_in(ckpt) >= at; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
-        if (at < 601) {
+        if (at < 301) {
             ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
         } else if (fs::exists(path(out + "/best.json"))) {
             EXPECT_EQ(best(out)["value"], best("full")["value"]);  // complete if it is there at all

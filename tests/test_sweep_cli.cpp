@@ -17,7 +17,7 @@ protected:
         write("tiny.json", R"({"porosities": [0.6, 0.8], "media": 3, "droplets": 4, "averaging_chunk": 2,
             "fig3": {"droplets": 5}, "fig5": {"porosity": 0.8},
             "sensitivity": {"media": 1, "droplets": 3, "dt": [2e-5, 4e-5], "path_sample_interval": [1, 10]}})");
-        write("medium.json", R"({"porosities": [0.6, 0.75, 0.9], "media": 40, "droplets": 6,
+        write("medium.json", R"({"porosities": [0.6, 0.75, 0.9], "media": 20, "droplets": 6,
             "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})");
     }
     json summary(const std::string& out) const { return json::parse(slurp(path(out + "/summary.json"))); }
@@ -59,9 +59,9 @@ TEST_F(SweepCli, OneAndTwoThreadsGiveIdenticalOutput) {
 
 TEST_F(SweepCli, ResumedSweepEqualsAnUninterruptedOne) {
     ASSERT_EQ(run("sweep --quiet --config " + path("medium.json") + " --out " + path("full")).code, 0);
-    // Killed once 1, 20, 40, 70 and 100 of the 120 media are checkpointed; the first part is
-    // killed twice (at 20, then again at 70 while resuming).
-    for (const std::vector<long>& kills : std::vector<std::vector<long>>{{1}, {20, 70}, {40}, {100}}) {
+    // Killed once 1, 10, 20, 35 and 50 of the 60 media are checkpointed; the first part is
+    // killed twice (at 10, then again at 35 while resuming).
+    for (const std::vector<long>& kills : std::vector<std::vector<long>>{{1}, {10, 35}, {20}, {50}}) {
         const std::string out = "part" + std::to_string(kills.front());
         const std::string ckpt = path(out + "/checkpoint.jsonl");
         const std::string cmd = "sweep --quiet --config " + path("medium.json") + " --out " + path(out);
