@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/input_error.hpp"
 #include "core/json_object.hpp"
 #include "experiments/search_config.hpp"
 #include "experiments/statistics.hpp"
@@ -202,7 +203,9 @@ json run_to_json(const CompareConfig& c, const RunKey& k, const RunResult& r) {
             {"trace", trace}};
 }
 
-RunResult run_from_json(const json& j, const std::string& where) {
+namespace {
+
+RunResult run_from_json_unchecked(const json& j, const std::string& where) {
     JsonObject o(j, where);
     RunResult r;
     std::string label;
@@ -224,7 +227,9 @@ RunResult run_from_json(const json& j, const std::string& where) {
     r.best_porosity = d("best_porosity");
     r.best_stuck_fraction = d("best_stuck_fraction");
     o.get("headline", r.headline);
-    for (const json& l : o.need("held_out")) {
+    const json& levels = o.need("held_out");
+    if (!levels.is_array()) throw InputError(o.path_of("held_out"), "must be an array");
+    for (const json& l : levels) {
         JsonObject lo(l, o.path_of("held_out"));
         RobustnessLevel v;
         lo.get("epsilon", v.epsilon);
@@ -239,12 +244,25 @@ RunResult run_from_json(const json& j, const std::string& where) {
         r.held_out.push_back(v);
     }
     o.get("wall_seconds", r.wall_seconds);
-    r.best_layout = o.need("layout").get<std::vector<double>>();
-    for (const json& p : o.need("trace"))
+    if (!o.get("layout", r.best_layout)) throw InputError(o.path_of("layout"), "is required");
+    const json& trace = o.need("trace");
+    if (!trace.is_array()) throw InputError(o.path_of("trace"), "must be an array");
+    for (const json& p : trace)
         r.trace.push_back({p.at(0).get<long>(), p.at(1).get<double>(), num_of(p.at(2)),
                            num_of(p.at(3)), p.at(4).get<bool>(), p.at(5).get<std::string>()});
     o.finish();
     return r;
+}
+
+}  // namespace
+
+RunResult run_from_json(const json& j, const std::string& where) {
+    try {
+        return run_from_json_unchecked(j, where);
+    } catch (const json::exception& e) {
+        // A hand-edited or foreign line: mistyped values inside the trace and held-out rows.
+        throw InputError(where, std::string("not a compare run record (") + e.what() + ")");
+    }
 }
 
 CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResult>& results) {

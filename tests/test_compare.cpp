@@ -267,6 +267,33 @@ TEST_F(CompareCli, OneAndTwoThreadsGiveIdenticalOutputs) {
     expect_same_outputs("a", "b");
 }
 
+TEST_F(CompareCli, HandEditedCheckpointLinesAreInputErrors) {
+    ASSERT_EQ(compare("h").code, 0);
+    std::istringstream in(slurp(path("h/checkpoint.jsonl")));
+    std::string header, first;
+    std::getline(in, header);
+    std::getline(in, first);
+    auto with = [&](const char* key, const char* value) {
+        json j = json::parse(first);
+        j[key] = json::parse(value);
+        return header + "\n" + j.dump() + "\n";
+    };
+    // Mistyped values deep inside a record (found by fuzz_compare_checkpoint: they ended the
+    // program with an uncaught library exception), a foreign header, a run id out of range.
+    const std::pair<std::string, std::string> cases[] = {
+        {with("trace", R"([["one", 0, 1, 1, true, "ok"]])"), "not a compare run record"},
+        {with("trace", "[[]]"), "not a compare run record"},
+        {with("layout", R"("x")"), ".layout: must be"},
+        {with("held_out", "7"), ".held_out: must be an array"},
+        {with("run", "99"), "run id out of range"},
+        {R"({"schema": 5})" "\n", "is not a droptort compare checkpoint"},
+    };
+    for (const auto& [text, needle] : cases) {
+        write("h/checkpoint.jsonl", text);
+        expect_one_line_error(compare("h"), needle);
+    }
+}
+
 TEST_F(CompareCli, ResumeRunsOnlyTheMissingRuns) {
     ASSERT_EQ(compare("full").code, 0);
     // A stopped comparison: its config, the header and the first three runs, a torn line.
