@@ -32,6 +32,14 @@ void finish_result(DropletResult& res, Stop stop, long steps, double path, doubl
             res.reason = "time cap max_time reached";
             break;
     }
+    // The clamp standing in for the enclosed area on every step means the ring never had a
+    // proper area (collapsed or inverted from the start): its path measures nothing physical,
+    // so it is a failed run, not a T. Both kernels count clamps the same way before this.
+    if (res.status != Status::failed && steps > 0 && res.pressure_clamps >= steps) {
+        res.status = Status::failed;
+        res.reason = "the area clamp acted on every one of the " + std::to_string(steps) +
+                     " steps (collapsed or inverted ring)";
+    }
     res.steps = steps;
     res.sim_time = static_cast<double>(steps) * p.dt;
     res.path_length = path;

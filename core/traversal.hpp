@@ -54,6 +54,7 @@ inline void centre_of_mass(const Droplet& d, double& cx, double& cy) {
 // Fills status, reason, steps, sim_time, path_length, tortuosity, area_min/max and
 // touched_grains (from touched[0 .. grains)) of a traversal that ended with 'stop' after
 // 'steps' steps. area_min/max are +-infinity when the centre never was inside the medium.
+// res.pressure_clamps must be set: a clamp on every step makes the run failed.
 void finish_result(DropletResult& res, Stop stop, long steps, double path, double area_min,
                    double area_max, const std::uint8_t* touched, std::size_t grains,
                    const SimParams& p, double H);

@@ -155,5 +155,28 @@ TEST(Failures, PressureClampIsCounted) {
     EXPECT_GT(res.pressure_clamps, 0);
 }
 
+TEST(Failures, AClampOnEveryStepIsAFailedRunInBothKernels) {
+    // No gas to speak of and a clamp at 99% of pi R0^2 (above the start ring's polygon area):
+    // the pressure never sees the real area, so the droplet exits with a meaningless T.
+    SimParams p;
+    p.nRT = 1e-3;
+    p.area_clamp = 0.99;
+    const Medium m = test::random_medium(0.8, 2);
+    const DropletResult res = simulate_droplet(m, build_grain_grid(m), p, 0.5);
+    EXPECT_EQ(res.status, Status::failed);
+    EXPECT_EQ(res.pressure_clamps, res.steps);
+    EXPECT_TRUE(std::isnan(res.tortuosity));
+    EXPECT_NE(res.reason.find("area clamp acted on every one"), std::string::npos) << res.reason;
+    // The batch kernel (8 starts) reaches the same verdict for every start.
+    const std::vector<double> x0s = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+    const std::vector<DropletResult> batch = simulate_droplets(m, p, x0s);
+    for (std::size_t k = 0; k < x0s.size(); ++k) {
+        const DropletResult one = simulate_droplet(m, build_grain_grid(m), p, x0s[k]);
+        EXPECT_EQ(batch[k].status, one.status) << k;
+        EXPECT_EQ(batch[k].reason, one.reason) << k;
+        EXPECT_EQ(batch[k].pressure_clamps, one.pressure_clamps) << k;
+    }
+}
+
 }  // namespace
 }  // namespace droptort

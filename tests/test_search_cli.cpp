@@ -198,10 +198,14 @@ TEST_F(SearchCli, HandEditedCheckpointLinesAreInputErrors) {
 }
 
 TEST_F(SearchCli, FailedEvaluationsAreCountedAndTheSearchGoesOn) {
-    // A time step 50 times the default blows droplets up (area or NaN): each such evaluation
-    // is infeasible and counted, and the search spends its whole budget.
-    write("unstable.json", R"({"optimizer": "random-search", "objective": {"kind": "single"},
-                               "params": {"dt": 1e-3}, "budget": {"evaluations": 16}})");
+    // A time step 50 times the default blows droplets up (area or NaN); a gas constant of
+    // nearly nothing with the clamp at 99% of pi R0^2 keeps the pressure clamped on every
+    // step. Each such evaluation is infeasible and counted, and the search spends its budget.
+  for (const char* params : {R"({"dt": 1e-3})", R"({"nRT": 1e-3, "area_clamp": 0.99})"}) {
+    SCOPED_TRACE(params);
+    std::filesystem::remove_all(path("u"));
+    write("unstable.json", std::string(R"({"optimizer": "random-search", "objective": {"kind": "single"},
+                               "budget": {"evaluations": 16}, "params": )") + params + "}");
     const CliRun r = run("search --medium " + path("m.json") + " --out " + path("u") + " --config " + path("unstable.json"));
     std::vector<std::string> rows = trace("u");
     ASSERT_EQ(rows.size(), 17u) << r.err;  // header + every evaluation of the budget
@@ -217,6 +221,7 @@ TEST_F(SearchCli, FailedEvaluationsAreCountedAndTheSearchGoesOn) {
         EXPECT_NE(r.err.find(std::to_string(failed) + " of 16 failed"), std::string::npos) << r.err;
     }
     EXPECT_NE(r.err.find("failed)"), std::string::npos) << "the progress line counts failures: " << r.err;
+  }
 }
 
 TEST_F(SearchCli, OptimizersListsEveryName) {
