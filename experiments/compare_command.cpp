@@ -19,6 +19,7 @@
 #include "experiments/commands.hpp"
 #include "experiments/compare.hpp"
 #include "experiments/compare_config.hpp"
+#include "experiments/ctrl_c.hpp"
 #include "experiments/file_io.hpp"
 
 namespace droptort {
@@ -26,12 +27,6 @@ namespace droptort {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void on_compare_sigint(int) {
-    if (g_interrupted.exchange(true)) std::_Exit(130);  // a second Ctrl-C ends at once
-}
 
 void write_file(const fs::path& p, const std::string& text) {
     PendingFile f(p);
@@ -116,10 +111,7 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
             std::fflush(ck);
         }
 
-        g_interrupted = false;
-        struct sigaction sa {};
-        sa.sa_handler = on_compare_sigint;
-        sigaction(SIGINT, &sa, nullptr);
+        const std::atomic<bool>& g_interrupted = install_ctrl_c();
         Progress progress;
         std::atomic<long> runs_done{finished_before};
         std::atomic<bool> finished{false};

@@ -13,6 +13,7 @@
 #include "core/union_area.hpp"
 #include "experiments/best_file.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/ctrl_c.hpp"
 #include "experiments/file_io.hpp"
 #include "experiments/render.hpp"
 #include "experiments/search_checkpoint.hpp"
@@ -28,12 +29,6 @@ namespace droptort {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void on_sigint(int) {
-    if (g_interrupted.exchange(true)) std::_Exit(130);  // a second Ctrl-C ends at once
-}
 
 struct SearchFlags {
     std::string config, medium, optimizer, objective, out = "out/search";
@@ -171,6 +166,8 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             budget.has_target = true;
             budget.target = *c.target;
         }
+        // Ctrl-C from here on stops the search after the batch in flight and keeps the best.
+        const std::atomic<bool>& g_interrupted = install_ctrl_c();
         budget.cancel = &g_interrupted;
         budget.progress = &progress;
         Evaluator ev(objective, budget, replay.empty() ? 0.0 : replay.back().wall);
@@ -194,10 +191,6 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             std::fflush(ck);  // a killed run loses at most the line being written
         });
 
-        g_interrupted = false;
-        struct sigaction sa {};
-        sa.sa_handler = on_sigint;
-        sigaction(SIGINT, &sa, nullptr);
         std::atomic<bool> done{false};
         const double t_begin = ev.elapsed();
         std::thread progress_line([&] {

@@ -1,0 +1,26 @@
+#include "experiments/ctrl_c.hpp"
+
+#include <csignal>
+#include <cstdlib>
+
+namespace droptort {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) {
+    if (g_interrupted.exchange(true)) std::_Exit(130);  // a second Ctrl-C ends at once
+}
+
+}  // namespace
+
+const std::atomic<bool>& install_ctrl_c() {
+    g_interrupted = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_sigint;
+    sigaction(SIGINT, &sa, nullptr);
+    return g_interrupted;
+}
+
+}  // namespace droptort
