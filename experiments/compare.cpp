@@ -227,22 +227,7 @@ RunResult run_from_json_unchecked(const json& j, const std::string& where) {
     r.best_porosity = d("best_porosity");
     r.best_stuck_fraction = d("best_stuck_fraction");
     o.get("headline", r.headline);
-    const json& levels = o.need("held_out");
-    if (!levels.is_array()) throw InputError(o.path_of("held_out"), "must be an array");
-    for (const json& l : levels) {
-        JsonObject lo(l, o.path_of("held_out"));
-        RobustnessLevel v;
-        lo.get("epsilon", v.epsilon);
-        lo.get("starts", v.starts);
-        lo.get("mean", v.mean);
-        lo.get("mean_exited", v.mean_exited);
-        lo.get("median", v.median);
-        lo.get("min", v.min);
-        lo.get("stuck_fraction", v.stuck_fraction);
-        lo.get("failed", v.failed);
-        lo.finish();
-        r.held_out.push_back(v);
-    }
+    r.held_out = robustness_from_json(o.need("held_out"), o.path_of("held_out"));
     o.get("wall_seconds", r.wall_seconds);
     if (!o.get("layout", r.best_layout)) throw InputError(o.path_of("layout"), "is required");
     const json& trace = o.need("trace");

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 #include "core/random_stream.hpp"
 #include "core/simulation.hpp"
 
@@ -77,6 +78,26 @@ nlohmann::json robustness_to_json(const std::vector<RobustnessLevel>& levels) {
                      {"stuck_fraction", r.stuck_fraction},
                      {"failed", r.failed}});
     return a;
+}
+
+std::vector<RobustnessLevel> robustness_from_json(const nlohmann::json& j, const std::string& path) {
+    if (!j.is_array()) throw InputError(path, "must be an array");
+    std::vector<RobustnessLevel> levels;
+    for (const nlohmann::json& l : j) {
+        JsonObject lo(l, path);
+        RobustnessLevel v;
+        lo.get("epsilon", v.epsilon);
+        lo.get("starts", v.starts);
+        lo.get("mean", v.mean);
+        lo.get("mean_exited", v.mean_exited);
+        lo.get("median", v.median);
+        lo.get("min", v.min);
+        lo.get("stuck_fraction", v.stuck_fraction);
+        lo.get("failed", v.failed);
+        lo.finish();
+        levels.push_back(v);
+    }
+    return levels;
 }
 
 }  // namespace droptort

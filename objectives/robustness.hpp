@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/medium.hpp"
@@ -34,5 +35,7 @@ std::vector<RobustnessLevel> held_out_robustness(const Medium& m, const SimParam
                                                  const RobustnessSettings& s, std::uint64_t seed);
 
 nlohmann::json robustness_to_json(const std::vector<RobustnessLevel>& levels);
+// Its inverse, strict: InputError naming the field under 'path' for anything else.
+std::vector<RobustnessLevel> robustness_from_json(const nlohmann::json& j, const std::string& path);
 
 }  // namespace droptort

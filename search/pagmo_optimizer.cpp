@@ -178,7 +178,7 @@ unsigned seed32(RandomStream& rng) { return static_cast<unsigned>(rng.next_u64()
 
 }  // namespace
 
-PagmoSettings pagmo_settings_from_json(const std::string& algorithm, JsonObject& o) {
+std::unique_ptr<Optimizer> make_pagmo_optimizer(const std::string& algorithm, JsonObject& o) {
     const PagmoAlgorithmInfo* info = pagmo_info(algorithm);
     PagmoSettings s;
     s.algorithm = algorithm;
@@ -211,11 +211,10 @@ PagmoSettings pagmo_settings_from_json(const std::string& algorithm, JsonObject&
         s.choices[c.name] = v;
     }
     try {
-        PagmoOptimizer check(s);
+        return std::make_unique<PagmoOptimizer>(std::move(s));
     } catch (const InputError& e) {
         throw e.field() == "optimizer" || e.field() == "optimizer_settings" ? e : e.renamed(o.path_of(e.field().c_str()));
     }
-    return s;
 }
 
 PagmoOptimizer::PagmoOptimizer(PagmoSettings s) : s_(std::move(s)), info_(pagmo_info(s_.algorithm)) {

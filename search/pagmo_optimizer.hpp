@@ -8,6 +8,7 @@
 // otherwise end the run at generation 1), sigma0 and velocities are fractions of the box
 // width, simulated annealing's fixed evaluations per call are sized to the budget.
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,8 +68,8 @@ private:
     const PagmoAlgorithmInfo* info_;
 };
 
-// Reads `pagmo:<algorithm>`'s settings strictly (every field of o it knows is read; the
-// caller calls o.finish()).
-PagmoSettings pagmo_settings_from_json(const std::string& algorithm, JsonObject& o);
+// `pagmo:<algorithm>` with its settings read strictly from o (every field it knows is read;
+// the caller calls o.finish()); InputError names the setting.
+std::unique_ptr<Optimizer> make_pagmo_optimizer(const std::string& algorithm, JsonObject& o);
 
 }  // namespace droptort

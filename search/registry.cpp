@@ -61,7 +61,7 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
             throw e.field() == "optimizer" ? e : e.renamed(o.path_of(e.field().c_str()));
         }
     } else if (name.rfind("pagmo:", 0) == 0) {
-        opt = std::make_unique<PagmoOptimizer>(pagmo_settings_from_json(name.substr(6), o));
+        opt = make_pagmo_optimizer(name.substr(6), o);
     } else {
         throw InputError("optimizer", "unknown optimizer \"" + name + "\" (droptort optimizers lists them)");
     }
