@@ -30,6 +30,7 @@ struct BatchConstants {
     double stuck_drop = 0.0, stuck_window = 0.0;
     double max_steps = 0.0;        // lround(max_time / dt), exact as a double
     double sample_interval = 1.0;  // path_sample_interval
+    bool single_step = false;      // return after every step (the driver records a compact path)
 
     // Broadphase. use_grid: a point's candidates are its cell's list (GrainGrid::begin);
     // otherwise every entry (Broadphase::brute_force).
@@ -81,7 +82,7 @@ inline constexpr int kBatchScratchDoubles = 8;
 inline constexpr int kBatchScratchInts = 4;
 
 // Advances every lane by whole steps until at least one live lane's droplet stops (its code
-// in stop[lane]); returns the number of steps taken. Needs at least one live lane.
+// in stop[lane]), or by one step with single_step; returns the number of steps taken. Needs at least one live lane.
 using BatchKernel = long (*)(const BatchConstants&, const BatchLanes&);
 
 // The kernel for 8, 16 or 32 lanes compiled for each instruction set (null for other widths).

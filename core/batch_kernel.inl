@@ -477,7 +477,7 @@ long run(const BatchConstants& c, const BatchLanes& b) {
         collisions<L>(c, b);
         forces<L>(c, b);
         kick<L>(c, b);
-        if (measure<L>(c, b)) return steps;
+        if (measure<L>(c, b) || c.single_step) return steps;
     }
 }
 

@@ -140,6 +140,9 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
     std::vector<int> row(static_cast<std::size_t>(L)), row_offset(static_cast<std::size_t>(L));
     std::vector<std::size_t> start(static_cast<std::size_t>(L), 0);
     std::vector<int> stopped;
+    // The compact path of each lane's droplet (SimOptions::path_every), as simulate_droplet's.
+    const int every = ctx.opt.record_path ? 0 : ctx.opt.path_every;
+    std::vector<std::vector<PathPoint>> lane_path(every > 0 ? static_cast<std::size_t>(L) : 0);
     std::size_t next = 0;
     int live = 0;
 
@@ -150,6 +153,7 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
         double cx, cy;
         centre_of_mass(d, cx, cy);
         batch.load(lane, d, cx, cy);
+        if (every > 0) lane_path[lane] = {{0.0, cx, cy}};
         start[lane] = k;
         row[lane] = r;
         std::memset(touched.data() + static_cast<std::size_t>(r) * stride, 0, stride);
@@ -180,7 +184,13 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
         stopped.clear();
         for (int lane = 0; lane < L; ++lane) {
             if (!batch.live(lane)) continue;
-            if (batch.stop(lane) == 0) {
+            const int code = batch.stop(lane);
+            const long s = batch.steps(lane);
+            // simulate_droplet's order: a failed step takes no sample, the others may.
+            if (every > 0 && code != static_cast<int>(Stop::non_finite) &&
+                code != static_cast<int>(Stop::blow_up) && s % every == 0)
+                lane_path[lane].push_back({static_cast<double>(s) * p.dt, batch.sample_x(lane), batch.sample_y(lane)});
+            if (code == 0) {
                 some_live = lane;
                 continue;
             }
@@ -193,6 +203,10 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
                           batch.path(lane), batch.area_min(lane), batch.area_max(lane),
                           touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains,
                           p, ctx.H);
+            if (every > 0) {
+                end_compact_path(lane_path[lane], s, p.dt, batch.sample_x(lane), batch.sample_y(lane));
+                res.path = std::move(lane_path[lane]);
+            }
             if (next < n) {
                 load(lane, row[lane]);
                 some_live = lane;
@@ -209,10 +223,12 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
             DropletBatch nb(p.np, narrow);
             std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row);
             std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
+            std::vector<std::vector<PathPoint>> npath(every > 0 ? static_cast<std::size_t>(narrow) : 0);
             int k = 0;
             for (int lane = 0; lane < L; ++lane) {
                 if (!batch.live(lane)) continue;
                 nb.copy_lane(k, batch, lane);
+                if (every > 0) npath[k] = std::move(lane_path[lane]);
                 nrow[k] = row[lane];
                 nstart[k] = start[lane];
                 ++k;
@@ -224,6 +240,7 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
             batch = std::move(nb);
             row = std::move(nrow);
             start = std::move(nstart);
+            lane_path = std::move(npath);
             row_offset.resize(static_cast<std::size_t>(narrow));
             L = narrow;
         }
@@ -236,6 +253,8 @@ void validate_batch_options(const SimOptions& opt) {
     if (opt.lanes != 0 && opt.lanes != 8 && opt.lanes != 16 && opt.lanes != 32)
         throw InputError("lanes", "must be 0 (automatic), 8, 16 or 32 (got " +
                                       std::to_string(opt.lanes) + ")");
+    if (opt.path_every < 0)
+        throw InputError("path_every", "must be >= 0 (0: no compact path; got " + std::to_string(opt.path_every) + ")");
     if (!simd_isa_supported(opt.simd))
         throw InputError("simd", std::string("this CPU does not support ") + to_string(opt.simd));
 }
@@ -279,6 +298,7 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
     c.stuck_window = p.stuck_window;
     c.max_steps = static_cast<double>(std::lround(p.max_time / p.dt));
     c.sample_interval = static_cast<double>(p.path_sample_interval);
+    c.single_step = !opt.record_path && opt.path_every > 0;
     c.use_grid = opt.broadphase == Broadphase::grid;
     c.periodic = grid.periodic;
     c.W = grid.width;

@@ -29,6 +29,8 @@ public:
     long steps(int lane) const { return static_cast<long>(v_.steps[lane]); }
     long clamps(int lane) const { return static_cast<long>(v_.clamps[lane]); }
     double path(int lane) const { return v_.path[lane]; }
+    double sample_x(int lane) const { return v_.sx[lane]; }  // the last path sample
+    double sample_y(int lane) const { return v_.sy[lane]; }
     double area_min(int lane) const { return v_.area_min[lane]; }
     double area_max(int lane) const { return v_.area_max[lane]; }
 

@@ -29,7 +29,7 @@ struct DropletResult {
     long pressure_clamps = 0;         // steps whose pressure used the area clamp
     double area_min = 0.0, area_max = 0.0;  // enclosed area while the centre is inside the medium
     double reference_area = 0.0;            // S0 (free-fall equilibrium), 0 if not measured
-    std::vector<PathPoint> path;            // only with SimOptions::record_path
+    std::vector<PathPoint> path;            // only with SimOptions::record_path or path_every
     std::vector<AreaSample> area;           // only with SimOptions::record_area_every > 0
     std::vector<double> ring_x, ring_y;     // final ring, only with record_path
 };

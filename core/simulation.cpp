@@ -63,7 +63,8 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
     double sx = cx, sy = cy;  // last path sample
     double ref_y = cy, ref_t = 0.0;
     double area_min = INFINITY, area_max = -INFINITY;
-    if (opt.record_path) res.path.push_back({0.0, cx, cy});
+    const int every = opt.record_path ? 0 : opt.path_every;  // the compact path
+    if (opt.record_path || every > 0) res.path.push_back({0.0, cx, cy});
     double path = 0.0;
     long s = 0;
     Stop stop = Stop::running;
@@ -94,6 +95,7 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
             sy = cy;
             if (opt.record_path) res.path.push_back({t, cx, cy});
         }
+        if (every > 0 && s % every == 0) res.path.push_back({t, sx, sy});
         if (exited) {
             stop = Stop::exited;
             // The droplet relaxing below the medium, for the area recording only.
@@ -122,6 +124,7 @@ DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const Sim
         }
     }
     finish_result(res, stop, s, path, area_min, area_max, touched.data(), m.grains.size(), p, H);
+    if (every > 0) end_compact_path(res.path, s, p.dt, sx, sy);
     if (opt.record_path) {
         res.ring_x = d.x;
         res.ring_y = d.y;

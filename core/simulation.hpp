@@ -15,6 +15,10 @@ namespace droptort {
 
 struct SimOptions {
     bool record_path = false;     // keep the sampled centre-of-mass path and the final ring
+    // > 0: keep a compact path instead (what path-guided searches read): the last path sample
+    // every path_every steps, plus the start and the end. Runs on the batch kernel too, with
+    // the scalar kernel's bits. Ignored when record_path is set.
+    int path_every = 0;
     int record_area_every = 0;    // > 0: keep (t, y_com, S) every this many steps
     bool measure_area_ratio = false;  // compute S0 so area_min/max can be reported as S/S0
     double reference_area = 0.0;  // S0 if already known (0: compute when needed)
@@ -50,8 +54,8 @@ inline constexpr std::size_t kBatchMinStarts = 4;
 
 // Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
 // depends only on its own start and equals simulate_droplet's bit for bit, for any thread
-// count, lane width or instruction set. Runs the batch kernel; with recordings (record_path,
-// record_area_every), or fewer than kBatchMinStarts starts and lanes = 0, every droplet runs
+// count, lane width or instruction set. Runs the batch kernel (also for a compact path,
+// path_every); with recordings (record_path, record_area_every), or fewer than kBatchMinStarts starts and lanes = 0, every droplet runs
 // simulate_droplet instead. Throws InputError for bad
 // parameters, lanes not in {0, 8, 16, 32} or a simd the CPU does not support.
 std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/droplet.hpp"
 #include "core/droplet_result.hpp"
@@ -49,6 +50,13 @@ inline void centre_of_mass(const Droplet& d, double& cx, double& cy) {
     }
     cx = sx / n;
     cy = sy / n;
+}
+
+// The compact path's last point (SimOptions::path_every): the last path sample (sx, sy) at
+// the final step, unless the path already ends with that step.
+inline void end_compact_path(std::vector<PathPoint>& path, long steps, double dt, double sx, double sy) {
+    const double t = static_cast<double>(steps) * dt;
+    if (path.empty() || path.back().t != t) path.push_back({t, sx, sy});
 }
 
 // Fills status, reason, steps, sim_time, path_length, tortuosity, area_min/max and

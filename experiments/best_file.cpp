@@ -16,6 +16,7 @@ BestFile read_best_file(const nlohmann::json& j, const std::string& where) {
     if (j.contains("params")) b.params = params_from_json(j["params"], SimParams{}, where + ".params");
     nlohmann::json settings = j.at("objective").at("settings");
     settings.erase("free_grains");  // a restricted search's note, not a setting
+    settings.erase("encoding");     // an encoded search's; best.json holds the decoded layout
     b.objective = objective_settings_from_json(settings, where + ".objective.settings");
     if (!j.at("value").is_number() || !j.at("tortuosity").is_number())
         throw InputError(where, "value and tortuosity must be numbers");

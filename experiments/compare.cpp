@@ -11,8 +11,8 @@
 #include "experiments/search_config.hpp"
 #include "experiments/statistics.hpp"
 #include "experiments/sweep.hpp"
+#include "objectives/search_objective.hpp"
 #include "objectives/search_space.hpp"
-#include "objectives/tortuosity_objective.hpp"
 #include "search/evaluator.hpp"
 #include "search/optimizer.hpp"
 
@@ -133,7 +133,8 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
     const CompareOptimizer& oa = c.optimizers[static_cast<std::size_t>(k.optimizer)];
     const std::uint64_t seed = search_seed(c, k);
     const Medium& start = instances[static_cast<std::size_t>(k.instance)];
-    const TortuosityObjective objective(start, c.params, ob.settings, seed);
+    const SearchObjective space(start, c.params, ob.settings, seed, 0.0, oa.encoding);
+    const Objective& objective = space.objective();
     const auto optimizer = make_optimizer(oa.name, oa.settings);
     Budget budget;
     budget.max_evaluations = c.evaluations;
@@ -171,8 +172,8 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
         r.best_porosity = b->e.porosity;
         r.best_stuck_fraction = b->e.stuck_fraction;
     }
-    r.best_layout = layout;
-    r.held_out = held_out_robustness(with_layout(start, layout), c.params, c.held_out, seed);
+    r.best_layout = space.full_layout(layout);
+    r.held_out = held_out_robustness(with_layout(start, r.best_layout), c.params, c.held_out, seed);
     for (const RobustnessLevel& l : r.held_out)
         if (l.epsilon == c.headline_epsilon) r.headline = l.mean;
     return r;
@@ -256,8 +257,10 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
     CompareOutputs out;
     // Every optimizer's settings with the registry's defaults filled in.
     std::vector<json> resolved;
-    for (const CompareOptimizer& oa : c.optimizers)
+    for (const CompareOptimizer& oa : c.optimizers) {
         resolved.push_back(make_optimizer(oa.name, oa.settings)->settings());
+        if (oa.encoding.kind != "none") resolved.back()["encoding"] = encoding_settings_to_json(oa.encoding);
+    }
 
     // Raw data: traces and one row per run.
     std::ostringstream traces, runs;

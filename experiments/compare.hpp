@@ -42,7 +42,7 @@ struct RunResult {
     double start_value = 0, best_value = 0, best_tortuosity = 0, best_porosity = 0,
            best_stuck_fraction = 0;
     long best_evaluation = 0;
-    std::vector<double> best_layout;  // in the objective's coordinates
+    std::vector<double> best_layout;  // the grain layout (an encoded run's decoded)
     std::vector<RobustnessLevel> held_out;
     double headline = 0;      // held-out mean T (stuck as 0) at the headline epsilon
     double wall_seconds = 0;  // the search; held-out judging excluded

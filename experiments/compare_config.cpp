@@ -36,8 +36,8 @@ nlohmann::json without(const nlohmann::json& j, std::initializer_list<const char
 }
 
 std::vector<CompareOptimizer> default_optimizers() {
-    return {{"local-search", "local-search", nlohmann::json::object()},
-            {"random-search", "random-search", nlohmann::json::object()}};
+    return {{"local-search", "local-search", nlohmann::json::object(), {}},
+            {"random-search", "random-search", nlohmann::json::object(), {}}};
 }
 
 std::vector<CompareObjective> default_objectives() {
@@ -59,6 +59,7 @@ CompareOptimizer optimizer_from_json(const nlohmann::json& j, const std::string&
         if (!s->is_object()) throw InputError(o.path_of("settings"), "must be an object");
         a.settings = *s;
     }
+    if (const nlohmann::json* e = o.raw("encoding")) a.encoding = encoding_settings_from_json(*e, o.path_of("encoding"));
     o.finish();
     try {
         (void)make_optimizer(a.name, a.settings);
@@ -226,8 +227,10 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
 
 nlohmann::json compare_config_to_json(const CompareConfig& c) {
     nlohmann::json opts = nlohmann::json::array(), objs = nlohmann::json::array();
-    for (const CompareOptimizer& a : c.optimizers)
+    for (const CompareOptimizer& a : c.optimizers) {
         opts.push_back({{"name", a.name}, {"label", a.label}, {"settings", a.settings}});
+        if (a.encoding.kind != "none") opts.back()["encoding"] = encoding_settings_to_json(a.encoding);
+    }
     for (const CompareObjective& ob : c.objectives) {
         nlohmann::json j = objective_settings_to_json(ob.settings);
         j["label"] = ob.label;

@@ -11,6 +11,7 @@
 
 #include "core/media_generators.hpp"
 #include "core/sim_params.hpp"
+#include "objectives/chain_encoding.hpp"
 #include "objectives/robustness.hpp"
 #include "objectives/tortuosity_objective.hpp"
 
@@ -22,6 +23,7 @@ struct CompareOptimizer {
     std::string name;   // registry name (droptort optimizers)
     std::string label;  // unique display label (default: the name)
     nlohmann::json settings = nlohmann::json::object();
+    EncodingSettings encoding;  // "chains": the run searches the chain encoding's parameters
 };
 
 struct CompareObjective {

@@ -11,6 +11,7 @@
 #include "core/json_io.hpp"
 #include "core/simulation.hpp"
 #include "core/union_area.hpp"
+#include "experiments/archive_output.hpp"
 #include "experiments/best_file.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/ctrl_c.hpp"
@@ -19,8 +20,7 @@
 #include "experiments/search_checkpoint.hpp"
 #include "experiments/search_config.hpp"
 #include "objectives/robustness.hpp"
-#include "objectives/subspace_objective.hpp"
-#include "objectives/tortuosity_objective.hpp"
+#include "objectives/search_objective.hpp"
 #include "search/evaluator.hpp"
 #include "search/optimizer.hpp"
 
@@ -123,7 +123,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         if (start.grains.empty()) throw InputError("medium", "has no grains to move");
         c.params.validate();
         auto optimizer = make_optimizer(c.optimizer, c.optimizer_settings);
-        const TortuosityObjective full(start, c.params, c.objective, c.seed);
+        c.encoding.validate(static_cast<int>(start.grains.size()));
 
         std::error_code ec;
         fs::create_directories(out, ec);
@@ -141,22 +141,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             cfg.commit();
         }
 
-        // Optional restriction to the grains near the start layout's droplet paths.
-        std::unique_ptr<SubspaceObjective> sub;
-        if (c.restrict_distance > 0.0) {
-            SimOptions so;
-            so.record_path = true;
-            const auto drops = simulate_droplets(start, c.params, full.start_xs(), so);
-            std::vector<std::vector<double>> paths;
-            for (const DropletResult& d : drops) {
-                std::vector<double> xy;
-                for (const PathPoint& q : d.path) xy.insert(xy.end(), {q.x, q.y});
-                paths.push_back(std::move(xy));
-            }
-            sub = std::make_unique<SubspaceObjective>(full, grains_near_paths(start, paths, c.restrict_distance));
-            if (sub->grains().empty()) throw InputError("restrict.distance", "selects no grain: increase it");
-        }
-        const Objective& objective = sub ? static_cast<const Objective&>(*sub) : full;
+        // The space searched: every grain, the grains near the start's paths, or an encoding.
+        const SearchObjective space(start, c.params, c.objective, c.seed, c.restrict_distance, c.encoding);
+        const TortuosityObjective& full = space.full();
+        const Objective& objective = space.objective();
 
         Progress progress;
         Budget budget;
@@ -231,7 +219,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
 
         // The best layout, replayed at the single middle start with its path for the picture.
         const Improvement& best = *ev.best();
-        auto full_layout = [&](const std::vector<double>& x) { return sub ? sub->expand(x) : x; };
+        auto full_layout = [&](const std::vector<double>& x) { return space.full_layout(x); };
         Medium best_medium = with_layout(start, full_layout(best.layout));
         best_medium.porosity = measured_porosity(best_medium);
         best_medium.generator.kind = "search";
@@ -280,6 +268,8 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         ro.title = title;
         PendingFile png(out / "best.png");
         render_png(png.temp_path().string(), best_medium, {single}, start_height(best_medium, c.params), ro);
+        if (const nlohmann::json archive = optimizer->archive(); !archive.is_null())
+            write_archive(out, archive, start, c.params, full_layout);
         best_file.commit();
         png.commit();
         fs::rename(trace_partial, out / "trace.csv");

@@ -80,6 +80,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
         if (!(c.restrict_distance >= 0.0 && c.restrict_distance <= 10.0))
             throw InputError(ro.path_of("distance"), "must be in [0, 10] (0: every grain moves)");
     }
+    if (const nlohmann::json* e = o.raw("encoding")) c.encoding = encoding_settings_from_json(*e, o.path_of("encoding"));
     if (const nlohmann::json* r = o.raw("robustness")) {
         JsonObject ro(*r, o.path_of("robustness"));
         ro.get("starts", c.robustness.starts);
@@ -101,6 +102,7 @@ nlohmann::json search_config_to_json(const SearchConfig& c) {
                         {"optimizer_settings", c.optimizer_settings},
                         {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
                         {"restrict", {{"distance", c.restrict_distance}}},
+                        {"encoding", encoding_settings_to_json(c.encoding)},
                         {"robustness", {{"starts", c.robustness.starts}, {"epsilons", c.robustness.epsilons}}},
                         {"seed", c.seed}};
     if (c.target) j["budget"]["target"] = *c.target;

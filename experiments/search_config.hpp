@@ -10,6 +10,7 @@
 
 #include "core/medium.hpp"
 #include "core/sim_params.hpp"
+#include "objectives/chain_encoding.hpp"
 #include "objectives/robustness.hpp"
 #include "objectives/tortuosity_objective.hpp"
 #include "search/budget.hpp"
@@ -28,6 +29,7 @@ struct SearchConfig {
     double seconds = 0.0;         // 0: no time limit
     std::optional<double> target;
     double restrict_distance = 0.0;  // > 0: only grains within this distance of the start's paths move
+    EncodingSettings encoding;       // "chains": search over the chain encoding's parameters
     RobustnessSettings robustness;
     std::uint64_t seed = 1;
 };

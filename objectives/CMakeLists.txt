@@ -1,5 +1,6 @@
 # What a search maximizes (DESIGN §4): the Objective interface, the single / robust droplet
 # tortuosity objectives and the held-out robustness report.
 add_library(droptort_objectives STATIC
-  robustness.cpp search_space.cpp subspace_objective.cpp tortuosity_objective.cpp)
+  robustness.cpp search_space.cpp subspace_objective.cpp tortuosity_objective.cpp
+  chain_encoding.cpp search_objective.cpp)
 target_link_libraries(droptort_objectives PUBLIC droptort_core)

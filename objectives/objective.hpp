@@ -5,6 +5,9 @@
 
 #include <span>
 #include <string>
+#include <vector>
+
+#include "core/droplet_result.hpp"
 
 #include "objectives/evaluation.hpp"
 #include "objectives/search_space.hpp"
@@ -22,6 +25,16 @@ public:
     // The porosity constraint alone, cheap (no simulation): |phi - phi0| - tol, <= 0 is feasible.
     // Optimizers with native constraints (COBYLA, ISRES, AUGLAG) call it.
     virtual double constraint(std::span<const double> layout) const = 0;
+    // What the droplets did in a layout, for optimizers that use it (path-guided moves): the
+    // compact centre-of-mass path of each of the objective's starts, a point every 'every'
+    // steps. A probe re-simulates a layout the optimizer has already evaluated; it is not an
+    // evaluation (the evaluator neither counts nor traces it) and depends only on 'layout', so
+    // a resumed search probes the same paths. Empty: this objective cannot tell.
+    virtual std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const {
+        (void)layout;
+        (void)every;
+        return {};
+    }
 };
 
 }  // namespace droptort

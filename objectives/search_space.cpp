@@ -24,6 +24,8 @@ SearchSpace search_space_of(const Medium& m) {
         s.upper.insert(s.upper.end(), {m.domain.width, m.domain.height});
         s.periodic.insert(s.periodic.end(), {m.domain.periodic_x, false});
         s.grain.insert(s.grain.end(), {static_cast<int>(i), static_cast<int>(i)});
+        s.axis.insert(s.axis.end(), {0, 1});
+        s.radius.insert(s.radius.end(), {m.grains[i].r, m.grains[i].r});
     }
     return s;
 }

@@ -12,7 +12,9 @@ struct SearchSpace {
     std::vector<double> lower, upper;  // box bounds per coordinate
     std::vector<double> start;         // the starting layout
     std::vector<bool> periodic;        // coordinate wraps within [lower, upper)
-    std::vector<int> grain;            // grain index each coordinate belongs to
+    std::vector<int> grain;            // grain index each coordinate belongs to (-1: none)
+    std::vector<int> axis;             // 0: the coordinate is a grain's x, 1: its y (-1: neither)
+    std::vector<double> radius;        // radius of the coordinate's grain (0: none)
     std::size_t size() const { return start.size(); }
 };
 

@@ -18,6 +18,8 @@ SubspaceObjective::SubspaceObjective(const Objective& inner, std::vector<int> gr
                 space_.start.push_back(full.start[c]);
                 space_.periodic.push_back(full.periodic[c]);
                 space_.grain.push_back(g);
+                space_.axis.push_back(full.axis[c]);
+                space_.radius.push_back(full.radius[c]);
                 break;
             }
         }
@@ -32,6 +34,10 @@ std::vector<double> SubspaceObjective::expand(std::span<const double> reduced) c
 
 Evaluation SubspaceObjective::evaluate(std::span<const double> reduced) const {
     return inner_.evaluate(expand(reduced));
+}
+
+std::vector<std::vector<PathPoint>> SubspaceObjective::probe_paths(std::span<const double> reduced, int every) const {
+    return inner_.probe_paths(expand(reduced), every);
 }
 
 double SubspaceObjective::constraint(std::span<const double> reduced) const {

@@ -19,6 +19,7 @@ public:
     std::string name() const override { return inner_.name(); }
     nlohmann::json settings() const override;
     double constraint(std::span<const double> reduced) const override;
+    std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> reduced, int every) const override;
 
     std::vector<double> expand(std::span<const double> reduced) const;
     const std::vector<int>& grains() const { return grains_; }

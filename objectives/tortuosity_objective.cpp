@@ -124,3 +124,16 @@ Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
 }
 
 }  // namespace droptort
+
+namespace droptort {
+
+std::vector<std::vector<PathPoint>> TortuosityObjective::probe_paths(std::span<const double> layout, int every) const {
+    SimOptions o;
+    o.path_every = std::max(1, every);
+    std::vector<std::vector<PathPoint>> paths;
+    for (DropletResult& d : simulate_droplets(with_layout(base_, layout), params_, starts_, o))
+        paths.push_back(std::move(d.path));
+    return paths;
+}
+
+}  // namespace droptort

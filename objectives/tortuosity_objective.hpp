@@ -38,6 +38,7 @@ public:
     std::string name() const override { return settings_.kind; }
     nlohmann::json settings() const override;
     double constraint(std::span<const double> layout) const override;
+    std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const override;
 
     // The droplet starts, in order: x0 + ε u_k (single: the middle).
     const std::vector<double>& start_xs() const { return starts_; }

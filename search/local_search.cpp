@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/random_stream.hpp"
+#include "search/acceptance.hpp"
 
 namespace droptort {
 
@@ -37,13 +38,7 @@ void LocalSearch::run(Evaluator& ev, std::uint64_t seed) {
             }
         }
         const auto results = ev.evaluate(batch);
-        int pick = -1;
-        for (int k = 0; k < s_.batch; ++k) {
-            const auto& r = results[static_cast<std::size_t>(k)];
-            if (!r || !r->feasible) continue;  // a stuck or failed droplet is never an improvement
-            const double bar = pick < 0 ? cur.fitness : results[static_cast<std::size_t>(pick)]->fitness;
-            if (r->fitness > bar || (pick < 0 && !cur.feasible)) pick = k;
-        }
+        const int pick = best_improvement(results, cur);
         if (pick >= 0) {
             current = batch[static_cast<std::size_t>(pick)];
             cur = *results[static_cast<std::size_t>(pick)];

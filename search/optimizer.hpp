@@ -20,6 +20,9 @@ public:
     virtual void run(Evaluator& evaluator, std::uint64_t seed) = 0;
     virtual std::string name() const = 0;
     virtual nlohmann::json settings() const = 0;
+    // A quality-diversity optimizer's archive after run(): {"axes": [...], "elites": [{...,
+    // "layout": [...]}]} with layouts in the objective's coordinates; null for the others.
+    virtual nlohmann::json archive() const { return nullptr; }
 };
 
 struct OptimizerInfo {

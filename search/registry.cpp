@@ -2,9 +2,11 @@
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
 #include "search/local_search.hpp"
+#include "search/map_elites.hpp"
 #include "search/nlopt_optimizer.hpp"
 #include "search/optimizer.hpp"
 #include "search/pagmo_optimizer.hpp"
+#include "search/path_guided.hpp"
 #include "search/random_search.hpp"
 
 namespace droptort {
@@ -13,6 +15,8 @@ std::vector<OptimizerInfo> optimizer_list() {
     std::vector<OptimizerInfo> v = {
         {"local-search", "the paper's local search: perturb all grains, every 10th step one touched grain; accept increases (batch K in parallel)"},
         {"random-search", "baseline: random layouts of the same grains"},
+        {"path-guided", "local search whose moves put untouched grains under the droplets' recorded paths (batch K in parallel)"},
+        {"map-elites", "MAP-Elites archive over (grains touched, porosity) with path-guided variation; exports the archive"},
     };
     for (const NloptAlgorithmInfo& a : nlopt_algorithms()) v.push_back({"nlopt:" + a.name, "NLopt " + a.description});
     for (const PagmoAlgorithmInfo& a : pagmo_algorithms()) v.push_back({"pagmo:" + a.name, "pagmo " + a.description});
@@ -23,6 +27,26 @@ namespace {
 
 void check_range(bool ok, const std::string& field, const std::string& range) {
     if (!ok) throw InputError(field, "must be " + range);
+}
+
+// The variation settings shared by path-guided and map-elites.
+void read_path_guided_moves(JsonObject& o, PathGuidedSettings& s) {
+    o.get("relocate", s.relocate);
+    o.get("moves", s.moves);
+    o.get("touched", s.touched);
+    o.get("step", s.step);
+    o.get("touched_step", s.touched_step);
+    o.get("droplet_radius", s.droplet_radius);
+    o.get("ahead", s.ahead);
+    o.get("path_every", s.path_every);
+    check_range(s.relocate >= 0.0 && s.relocate <= 1.0, o.path_of("relocate"), "in [0, 1]");
+    check_range(s.moves >= 1 && s.moves <= 1000, o.path_of("moves"), "an integer in [1, 1000]");
+    check_range(s.touched >= 0.0 && s.touched <= 1.0 - s.relocate, o.path_of("touched"), "in [0, 1 - relocate]");
+    check_range(s.step > 0.0 && s.step <= 1.0, o.path_of("step"), "in (0, 1]");
+    check_range(s.touched_step > 0.0 && s.touched_step <= 1.0, o.path_of("touched_step"), "in (0, 1]");
+    check_range(s.droplet_radius >= 0.0 && s.droplet_radius <= 1.0, o.path_of("droplet_radius"), "in [0, 1]");
+    check_range(s.ahead >= 0.0 && s.ahead <= 10.0, o.path_of("ahead"), "in [0, 10]");
+    check_range(s.path_every >= 1 && s.path_every <= 100000, o.path_of("path_every"), "an integer in [1, 100000]");
 }
 
 }  // namespace
@@ -41,6 +65,26 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
         check_range(s.period >= 1 && s.period <= 1000000, o.path_of("period"), "an integer in [1, 1000000]");
         check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
         opt = std::make_unique<LocalSearch>(s);
+    } else if (name == "path-guided") {
+        PathGuidedSettings s;
+        o.get("batch", s.batch);
+        check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        read_path_guided_moves(o, s);
+        opt = std::make_unique<PathGuidedSearch>(s);
+    } else if (name == "map-elites") {
+        MapElitesSettings s;
+        s.moves.step = 0.01;
+        o.get("batch", s.batch);
+        o.get("bins", s.bins);
+        o.get("touched_max", s.touched_max);
+        o.get("porosity_range", s.porosity_range);
+        check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        check_range(s.bins >= 1 && s.bins <= 1000, o.path_of("bins"), "an integer in [1, 1000]");
+        check_range(s.touched_max >= 0 && s.touched_max <= 1000000, o.path_of("touched_max"),
+                    "an integer in [0, 1000000] (0: the number of grains)");
+        check_range(s.porosity_range > 0.0 && s.porosity_range <= 1.0, o.path_of("porosity_range"), "in (0, 1]");
+        read_path_guided_moves(o, s.moves);
+        opt = std::make_unique<MapElites>(s);
     } else if (name == "random-search") {
         RandomSearchSettings s;
         o.get("batch", s.batch);

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(droptort_tests
   test_free_fall.cpp test_collisions.cpp test_media.cpp test_union_area.cpp test_json.cpp
   test_determinism.cpp test_cli.cpp test_search.cpp test_search_cli.cpp test_fits.cpp test_sweep_cli.cpp
-  test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp)
+  test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>")
 add_dependencies(droptort_tests droptort)

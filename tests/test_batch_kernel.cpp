@@ -38,7 +38,13 @@ void expect_identical(const DropletResult& batch, const DropletResult& scalar,
     EXPECT_EQ(bits(batch.area_min), bits(scalar.area_min));
     EXPECT_EQ(bits(batch.area_max), bits(scalar.area_max));
     EXPECT_EQ(bits(batch.reference_area), bits(scalar.reference_area));
-    EXPECT_TRUE(batch.path.empty());
+    // Empty unless the scene asks for a compact path (SimOptions::path_every).
+    ASSERT_EQ(batch.path.size(), scalar.path.size());
+    for (std::size_t k = 0; k < batch.path.size(); ++k) {
+        EXPECT_EQ(bits(batch.path[k].t), bits(scalar.path[k].t)) << "path point " << k;
+        EXPECT_EQ(bits(batch.path[k].x), bits(scalar.path[k].x)) << "path point " << k;
+        EXPECT_EQ(bits(batch.path[k].y), bits(scalar.path[k].y)) << "path point " << k;
+    }
     EXPECT_TRUE(batch.area.empty());
 }
 
@@ -172,6 +178,35 @@ TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
     }
 }
 
+TEST(BatchKernel, CompactPathsEqualTheScalarKernelBitForBit) {
+    // Every scene with a compact path every 7 steps (every 1 in one scene): the points, and
+    // every other field, equal the scalar kernel's, also where lanes fail or are compacted.
+    for (const Scene& base : scenes()) {
+        Scene sc = base;
+        sc.options.path_every = sc.name == "side walls" ? 1 : 7;
+        const std::vector<DropletResult> ref = scalar_results(sc);
+        for (const DropletResult& r : ref) {
+            ASSERT_GE(r.path.size(), 2u) << sc.name;
+            EXPECT_EQ(r.path.front().t, 0.0);
+            EXPECT_EQ(bits(r.path.back().t), bits(static_cast<double>(r.steps) * sc.params.dt)) << sc.name;
+            EXPECT_LE(r.path.size(), static_cast<std::size_t>(r.steps / sc.options.path_every + 2)) << sc.name;
+        }
+        for (SimdIsa isa : supported_isas()) {
+            for (int lanes : {8, 32}) {
+                SimOptions o = sc.options;
+                o.simd = isa;
+                o.lanes = lanes;
+                const auto got = simulate_droplets(sc.medium, sc.params, sc.starts, o);
+                ASSERT_EQ(got.size(), ref.size());
+                for (std::size_t i = 0; i < ref.size(); ++i)
+                    expect_identical(got[i], ref[i],
+                                     sc.name + ", compact path, " + to_string(isa) + ", " +
+                                         std::to_string(lanes) + " lanes, x0 = " + std::to_string(sc.starts[i]));
+            }
+        }
+    }
+}
+
 TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
     // The comparison above is only as good as its scenes: check they reach every ending.
     std::set<std::string> reasons;
@@ -280,6 +315,9 @@ TEST(BatchKernel, BadOptionsAreInputErrors) {
     o.lanes = 12;
     EXPECT_THROW(simulate_droplets(m, SimParams{}, x0, o), InputError);
     o.lanes = 0;
+    o.path_every = -1;
+    EXPECT_THROW(simulate_droplets(m, SimParams{}, x0, o), InputError);
+    o.path_every = 0;
     for (SimdIsa isa : {SimdIsa::avx2, SimdIsa::avx512}) {
         if (simd_isa_supported(isa)) continue;
         o.simd = isa;

@@ -1,0 +1,74 @@
+#pragma once
+// A generative encoding of a grain layout: a few parameters that place many grains coherently.
+// A search over grain centres almost never builds the coherent structures that carry a droplet
+// sideways (ramps, shelves, spirals around the periodic box), because it moves one coordinate
+// of 90 at a time; over this encoding every optimizer (NLopt, pagmo, ...) moves whole chains.
+//
+// The given medium's grains (same count, same radii, in index order) are taken by C chains;
+// the grains no chain takes keep their place in the given medium. Chain c has six parameters,
+// in this order:
+//   x, y    the centre of its first grain (x in [0, W), periodic when the medium is; y in [0, H])
+//   angle   the direction from each grain to the next, in [-pi, pi) (periodic)
+//   spacing centre distance of consecutive grains, as a multiple of the sum of their radii,
+//           in [0, 1.5]: 1 touching, below 1 overlapping, 0 every grain of the chain in one place
+//   bend    the change of direction from one grain to the next, in [-0.5, 0.5] radians
+//           (0: a straight chain; otherwise an arc or a spiral)
+//   weight  the chain's share of all grains, in [0, 1] (shares summing to more than 1 are
+//           scaled to sum to 1); counts by largest remainder, ties to the earlier chain
+// Positions leave the box as the search space does (x wraps when periodic, y reflects at 0 and
+// H); with side walls x reflects at them too, so a chain that reaches a wall zigzags back. The
+// start point has every weight 0, so it decodes to the given medium itself (every search's
+// evaluation 1); its other parameters are drawn uniformly in their box from the search seed.
+// The encoding knows nothing of any known layout.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/medium.hpp"
+#include "objectives/objective.hpp"
+
+namespace droptort {
+
+struct EncodingSettings {
+    std::string kind = "none";  // "none" | "chains"
+    int chains = 3;             // C
+    void validate(int grains) const;  // throws InputError naming the field (under "encoding.")
+};
+
+nlohmann::json encoding_settings_to_json(const EncodingSettings& s);
+// Strict: unknown keys and bad values are InputErrors naming their path.
+EncodingSettings encoding_settings_from_json(const nlohmann::json& j, const std::string& path);
+
+inline constexpr int kChainParameters = 6;
+
+// The full layout (x0, y0, x1, y1, ...) of 'base''s grains that parameters p decode to.
+std::vector<double> decode_chains(const Medium& base, int chains, std::span<const double> p);
+
+// An objective over the encoding's parameters: evaluates the decoded layout with 'inner'
+// (whose space must be the full layout of 'base').
+class EncodedObjective final : public Objective {
+public:
+    EncodedObjective(const Objective& inner, const Medium& base, EncodingSettings s, std::uint64_t seed);
+
+    Evaluation evaluate(std::span<const double> p) const override { return inner_.evaluate(decode(p)); }
+    const SearchSpace& space() const override { return space_; }
+    std::string name() const override { return inner_.name(); }
+    nlohmann::json settings() const override;
+    double constraint(std::span<const double> p) const override { return inner_.constraint(decode(p)); }
+    std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> p, int every) const override {
+        return inner_.probe_paths(decode(p), every);
+    }
+
+    std::vector<double> decode(std::span<const double> p) const { return decode_chains(base_, s_.chains, p); }
+
+private:
+    const Objective& inner_;
+    Medium base_;
+    EncodingSettings s_;
+    SearchSpace space_;
+};
+
+}  // namespace droptort

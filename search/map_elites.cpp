@@ -1,0 +1,111 @@
+#include "search/map_elites.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/random_stream.hpp"
+
+namespace droptort {
+
+nlohmann::json MapElites::settings() const {
+    return {{"batch", s_.batch},
+            {"bins", s_.bins},
+            {"touched_max", s_.touched_max},
+            {"porosity_range", s_.porosity_range},
+            {"relocate", s_.moves.relocate},
+            {"moves", s_.moves.moves},
+            {"touched", s_.moves.touched},
+            {"step", s_.moves.step},
+            {"touched_step", s_.moves.touched_step},
+            {"droplet_radius", s_.moves.droplet_radius},
+            {"ahead", s_.moves.ahead},
+            {"path_every", s_.moves.path_every}};
+}
+
+nlohmann::json MapElites::archive() const {
+    nlohmann::json elites = nlohmann::json::array();
+    for (const Elite& e : elites_)
+        elites.push_back({{"cell", e.cell},
+                          {"touched", e.touched},
+                          {"porosity", e.porosity},
+                          {"evaluation", e.evaluation},
+                          {"value", e.value},
+                          {"layout", e.layout}});
+    return {{"axes",
+             {{{"name", "touched"}, {"lo", 0.0}, {"hi", touched_max_}, {"bins", s_.bins}},
+              {{"name", "porosity"},
+               {"lo", phi0_ - s_.porosity_range},
+               {"hi", phi0_ + s_.porosity_range},
+               {"bins", s_.bins}}}},
+            {"elites", elites}};
+}
+
+void MapElites::run(Evaluator& ev, std::uint64_t seed) {
+    const SearchSpace& space = ev.space();
+    const Objective& objective = ev.objective();
+    double height = 0.0;
+    const std::vector<GrainCoords> grains = grain_coords(space, height);
+    elites_.clear();
+    const auto first = ev.evaluate_start();
+    if (!first) return;
+    phi0_ = first->porosity;
+    touched_max_ = s_.touched_max > 0 ? s_.touched_max : grains.empty() ? 64.0 : static_cast<double>(grains.size());
+    const int bins = s_.bins;
+    auto bin = [bins](double v, double lo, double hi) {
+        const double f = (v - lo) / (hi - lo);
+        return std::clamp(static_cast<int>(std::floor(f * bins)), 0, bins - 1);
+    };
+    struct Cell {
+        Elite elite;
+        Evaluation e;
+        std::vector<std::vector<PathPoint>> paths;  // probed when first chosen for a relocation
+        bool probed = false;
+    };
+    std::map<int, Cell> archive;  // ordered by cell: parent choice does not depend on insertion order
+    auto offer = [&](const std::vector<double>& x, const Evaluation& e, long index) {
+        if (!e.feasible) return;  // a stuck or failed layout is never an elite
+        const double t = static_cast<double>(e.touched_grains.size());
+        const int cell = bin(t, 0.0, touched_max_) * bins + bin(e.porosity, phi0_ - s_.porosity_range, phi0_ + s_.porosity_range);
+        auto it = archive.find(cell);
+        if (it != archive.end() && !(e.fitness > it->second.e.fitness)) return;
+        Cell c;
+        c.elite = {cell, t, e.porosity, index, e.value, x};
+        c.e = e;
+        archive[cell] = std::move(c);
+    };
+    offer(space.start, *first, ev.count());
+    for (long it = 1; !ev.stopped(); ++it) {
+        std::vector<std::vector<double>> batch;
+        for (int k = 0; k < s_.batch; ++k) {
+            // Stream per (iteration, candidate): the same candidates whatever the threads.
+            RandomStream rng(seed, 1 + static_cast<std::uint64_t>(it) * static_cast<std::uint64_t>(s_.batch) + k);
+            std::vector<double> x = space.start;
+            const Evaluation* parent_e = &*first;
+            const std::vector<std::vector<PathPoint>>* paths = nullptr;
+            if (!archive.empty()) {
+                auto p = archive.begin();
+                std::advance(p, static_cast<long>(rng.below(archive.size())));
+                Cell& c = p->second;
+                if (!grains.empty() && !c.probed) {
+                    c.paths = objective.probe_paths(c.elite.layout, s_.moves.path_every);
+                    c.probed = true;
+                }
+                x = c.elite.layout;
+                parent_e = &c.e;
+                paths = &c.paths;
+            }
+            static const std::vector<std::vector<PathPoint>> none;
+            path_guided_variation(x, space, grains, height, paths ? *paths : none, parent_e->touched_grains, s_.moves,
+                                  rng);
+            batch.push_back(std::move(x));
+        }
+        const long before = ev.count();
+        const auto results = ev.evaluate(batch);
+        for (std::size_t k = 0; k < batch.size(); ++k)
+            if (results[k]) offer(batch[k], *results[k], before + 1 + static_cast<long>(k));
+    }
+    for (auto& [cell, c] : archive) elites_.push_back(std::move(c.elite));
+}
+
+}  // namespace droptort

@@ -1,0 +1,136 @@
+#include "search/path_guided.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/random_stream.hpp"
+#include "search/acceptance.hpp"
+
+namespace droptort {
+
+nlohmann::json PathGuidedSearch::settings() const {
+    return {{"batch", s_.batch},
+            {"relocate", s_.relocate},
+            {"moves", s_.moves},
+            {"touched", s_.touched},
+            {"step", s_.step},
+            {"touched_step", s_.touched_step},
+            {"droplet_radius", s_.droplet_radius},
+            {"ahead", s_.ahead},
+            {"path_every", s_.path_every}};
+}
+
+bool relocate_under_path(std::vector<double>& x, std::size_t cx, std::size_t cy, double radius,
+                         const std::vector<std::vector<PathPoint>>& paths, double height,
+                         const PathGuidedSettings& s, double u1, double u2, double u3, double u4) {
+    // Points inside the medium, as (path, index) pairs, in path order.
+    std::size_t inside = 0;
+    for (const auto& p : paths)
+        for (const PathPoint& q : p) inside += q.y >= 0.0 && q.y <= height;
+    if (inside == 0) return false;
+    std::size_t pick = std::min(inside - 1, static_cast<std::size_t>(u1 * static_cast<double>(inside)));
+    for (const auto& p : paths) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (!(p[i].y >= 0.0 && p[i].y <= height)) continue;
+            if (pick-- > 0) continue;
+            // The motion at this point; a droplet at rest counts as falling.
+            const PathPoint& a = i + 1 < p.size() ? p[i] : p[i - 1];
+            const PathPoint& b = i + 1 < p.size() ? p[i + 1] : p[i];
+            double vx = b.x - a.x, vy = b.y - a.y;
+            const double len = std::hypot(vx, vy);
+            if (len < 1e-12) {
+                vx = 0.0;
+                vy = -1.0;
+            } else {
+                vx /= len;
+                vy /= len;
+            }
+            // The normal on the lower side of the motion; for a (nearly) vertical fall either
+            // side, so the grain deflects the droplet left or right.
+            double nx = vy, ny = -vx;
+            if (ny > 0.0) {
+                nx = -nx;
+                ny = -ny;
+            }
+            if (std::abs(vx) < 0.3 && u2 < 0.5) nx = -nx;
+            const double reach = s.droplet_radius + radius;
+            const double ahead = s.ahead * reach * u3;
+            const double depth = reach * (0.5 + 0.5 * u4);  // < reach: the grain is in the way
+            x[cx] = p[i].x + vx * ahead + nx * depth;
+            x[cy] = p[i].y + vy * ahead + ny * depth;
+            return true;
+        }
+    }
+    return false;
+}
+
+std::vector<GrainCoords> grain_coords(const SearchSpace& space, double& height) {
+    // A grain's y follows its x (search_space_of, and a subspace keeps the order).
+    std::vector<GrainCoords> grains;
+    height = 0.0;
+    for (std::size_t c = 0; c + 1 < space.axis.size(); ++c) {
+        if (space.axis[c] != 0 || space.axis[c + 1] != 1 || space.grain[c + 1] != space.grain[c]) continue;
+        grains.push_back({space.grain[c], c, c + 1, space.radius[c]});
+        height = std::max(height, space.upper[c + 1]);
+    }
+    return grains;
+}
+
+void path_guided_variation(std::vector<double>& x, const SearchSpace& space, const std::vector<GrainCoords>& grains,
+                           double height, const std::vector<std::vector<PathPoint>>& paths,
+                           const std::vector<int>& touched_grains, const PathGuidedSettings& s, RandomStream& rng) {
+    std::vector<std::size_t> touched, untouched;  // indices into 'grains'
+    for (std::size_t g = 0; g < grains.size(); ++g)
+        (std::binary_search(touched_grains.begin(), touched_grains.end(), grains[g].grain) ? touched : untouched)
+            .push_back(g);
+    const double kind = rng.uniform();
+    if (kind < s.relocate && !paths.empty() && !grains.empty()) {
+        const std::vector<std::size_t>& pool = untouched.empty() ? touched : untouched;
+        const int n = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s.moves)));
+        for (int j = 0; j < n; ++j) {
+            const GrainCoords& g = grains[pool[rng.below(pool.size())]];
+            const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform(), u4 = rng.uniform();
+            relocate_under_path(x, g.cx, g.cy, g.r, paths, height, s, u1, u2, u3, u4);
+        }
+    } else if (kind < s.relocate + s.touched && !touched.empty()) {
+        const GrainCoords& g = grains[touched[rng.below(touched.size())]];
+        x[g.cx] += rng.uniform(-s.touched_step, s.touched_step);
+        x[g.cy] += rng.uniform(-s.touched_step, s.touched_step);
+    } else {
+        for (std::size_t c = 0; c < x.size(); ++c) {
+            const double w = space.upper[c] - space.lower[c];
+            x[c] += rng.uniform(-s.step, s.step) * w;
+        }
+    }
+}
+
+void PathGuidedSearch::run(Evaluator& ev, std::uint64_t seed) {
+    const SearchSpace& space = ev.space();
+    const Objective& objective = ev.objective();
+    double height = 0.0;
+    const std::vector<GrainCoords> grains = grain_coords(space, height);
+    std::vector<double> current = space.start;
+    const auto first = ev.evaluate_start();
+    if (!first) return;
+    Evaluation cur = *first;
+    // The droplets' paths in the current layout: probed again after every acceptance.
+    auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : objective.probe_paths(current, s_.path_every);
+    for (long it = 1; !ev.stopped(); ++it) {
+        std::vector<std::vector<double>> batch(static_cast<std::size_t>(s_.batch), current);
+        for (int k = 0; k < s_.batch; ++k) {
+            // Stream per (iteration, candidate): the same candidates whatever the threads.
+            RandomStream rng(seed, 1 + static_cast<std::uint64_t>(it) * static_cast<std::uint64_t>(s_.batch) + k);
+            path_guided_variation(batch[static_cast<std::size_t>(k)], space, grains, height, paths, cur.touched_grains,
+                                  s_, rng);
+        }
+        const auto results = ev.evaluate(batch);
+        const int pick = best_improvement(results, cur);
+        if (pick >= 0) {
+            current = batch[static_cast<std::size_t>(pick)];
+            cur = *results[static_cast<std::size_t>(pick)];
+            if (!grains.empty() && !ev.stopped()) paths = objective.probe_paths(current, s_.path_every);
+        }
+    }
+}
+
+}  // namespace droptort

@@ -1,0 +1,274 @@
+// The structure-finding searches (issue 12): path-guided local search, MAP-Elites, and the
+// chain encoding under NLopt and pagmo. Each spends exactly its budget, is deterministic for 1
+// and 2 threads, resumes after SIGKILL to the uninterrupted result, exports a best.json that
+// replays bit for bit, and improves the held-out T of a small medium.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "core/input_error.hpp"
+#include "core/media_generators.hpp"
+#include "objectives/chain_encoding.hpp"
+
+namespace droptort {
+namespace {
+
+using nlohmann::json;
+using test::CliRun;
+namespace fs = std::filesystem;
+
+// Each method as a search config (settings small enough for a 28-grain medium and short runs).
+struct Method {
+    std::string name, config;
+};
+const std::vector<Method>& methods() {
+    static const std::vector<Method> m = {
+        {"path-guided", R"("optimizer": "path-guided", "optimizer_settings": {"batch": 3})"},
+        {"map-elites", R"("optimizer": "map-elites", "optimizer_settings": {"batch": 3, "bins": 5})"},
+        {"chains-cmaes", R"("optimizer": "pagmo:cmaes", "optimizer_settings": {"population": 6, "sigma0": 0.2},
+                            "encoding": {"kind": "chains", "chains": 2})"},
+        {"chains-sbplx", R"("optimizer": "nlopt:LN_SBPLX", "encoding": {"kind": "chains", "chains": 2})"},
+    };
+    return m;
+}
+
+class StructureSearch : public test::CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        ASSERT_EQ(run("generate --porosity 0.8 --seed 2 --out " + path("m.json")).code, 0);
+    }
+    // A config file for method m with a budget and a small held-out report.
+    std::string config(const Method& m, long evaluations, const std::string& extra = "") const {
+        const std::string file = m.name + "-" + std::to_string(evaluations) + ".json";
+        write(file, "{" + m.config + R"(, "objective": {"starts": 4}, "robustness": {"starts": 10},
+                   "budget": {"evaluations": )" + std::to_string(evaluations) + "}" + extra + "}");
+        return path(file);
+    }
+    std::string search(const std::string& out, const std::string& cfg, const std::string& extra = "") const {
+        return "search --quiet --medium " + path("m.json") + " --config " + cfg + " --out " + path(out) + " " + extra;
+    }
+    // trace.csv without its wall-clock column.
+    std::vector<std::string> trace(const std::string& out) const {
+        std::vector<std::string> rows;
+        std::istringstream in(slurp(path(out + "/trace.csv")));
+        std::string line;
+        while (std::getline(in, line)) {
+            const auto a = line.find(','), b = line.find(',', line.find(',', a + 1) + 1);
+            rows.push_back(a == std::string::npos ? line : line.substr(0, line.find(',', a + 1)) + line.substr(b));
+        }
+        return rows;
+    }
+    json best(const std::string& out) const { return json::parse(slurp(path(out + "/best.json"))); }
+};
+
+TEST_F(StructureSearch, EachMethodSpendsExactlyItsBudgetOnOneOrTwoThreads) {
+    for (const Method& m : methods()) {
+        SCOPED_TRACE(m.name);
+        const std::string cfg = config(m, 40);
+        ASSERT_EQ(run(search(m.name + "1", cfg, "--threads 1")).code, 0) << slurp(path("stderr"));
+        ASSERT_EQ(run(search(m.name + "2", cfg, "--threads 2")).code, 0) << slurp(path("stderr"));
+        const json b = best(m.name + "1");
+        EXPECT_EQ(b["evaluations"].get<long>(), 40);
+        EXPECT_EQ(b["stop_reason"], "evaluations");
+        const auto t1 = trace(m.name + "1");
+        EXPECT_EQ(t1.size(), 41u);  // header + 40 evaluations
+        EXPECT_EQ(t1, trace(m.name + "2"));
+        EXPECT_EQ(b["value"], best(m.name + "2")["value"]);
+        EXPECT_EQ(b["medium"], best(m.name + "2")["medium"]);
+        // The exported layout is the decoded grain layout: the medium's grains, radii unchanged.
+        const json start = json::parse(slurp(path("m.json")));
+        ASSERT_EQ(b["medium"]["grains"].size(), start["grains"].size());
+        for (std::size_t i = 0; i < start["grains"].size(); ++i)
+            EXPECT_EQ(b["medium"]["grains"][i]["r"], start["grains"][i]["r"]);
+    }
+}
+
+TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
+    for (const Method& m : methods()) {
+        SCOPED_TRACE(m.name);
+        ASSERT_EQ(run(search(m.name, config(m, 30))).code, 0) << slurp(path("stderr"));
+        const CliRun r = run("simulate --medium " + path(m.name + "/best.json") + " --replay");
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(r.out.find("DIFFERENT"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
+    }
+}
+
+TEST_F(StructureSearch, KilledRunsResumeToTheUninterruptedResult) {
+    for (const Method& m : methods()) {
+        SCOPED_TRACE(m.name);
+        const std::string cfg = config(m, 120);
+        ASSERT_EQ(run(search(m.name + "-full", cfg)).code, 0) << slurp(path("stderr"));
+        const std::string out = m.name + "-kill", ckpt = path(out + "/checkpoint.jsonl");
+        const CliRun killed = run_and_signal_when(search(out, cfg), [&] { return lines_in(ckpt) >= 61; }, SIGKILL);
+        ASSERT_EQ(killed.code, 128 + SIGKILL);
+        ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
+        ASSERT_EQ(run("search --quiet --out " + path(out) + " --resume").code, 0) << slurp(path("stderr"));
+        EXPECT_EQ(best(out)["value"], best(m.name + "-full")["value"]);
+        EXPECT_EQ(best(out)["medium"], best(m.name + "-full")["medium"]);
+        EXPECT_EQ(trace(out), trace(m.name + "-full"));
+    }
+}
+
+// Held-out mean T at eps = 1e-3 (stuck starts as 0) of a best.json.
+double held_out(const json& b) {
+    for (const json& l : b["robustness"])
+        if (l["epsilon"] == 1e-3) return l["mean"].get<double>();
+    return NAN;
+}
+
+TEST_F(StructureSearch, PathGuidedAndMapElitesImproveTheHeldOutTOfASmallMedium) {
+    // Budget stated: 240 evaluations of 4 starts. The start layout's own held-out report is the
+    // bar (a 1-evaluation search exports the start). Over 5 seeds each method must beat it in at
+    // least 4 and on average by 0.05.
+    const Method start_only = {"start", R"("optimizer": "random-search")"};
+    ASSERT_EQ(run(search("start", config(start_only, 1))).code, 0);
+    const double bar = held_out(best("start"));
+    ASSERT_TRUE(std::isfinite(bar));
+    for (const Method& m : {methods()[0], methods()[1]}) {
+        SCOPED_TRACE(m.name);
+        int better = 0;
+        double gain = 0.0;
+        for (int seed = 1; seed <= 5; ++seed) {
+            const std::string out = m.name + "-s" + std::to_string(seed);
+            ASSERT_EQ(run(search(out, config(m, 240), "--seed " + std::to_string(seed))).code, 0);
+            const double h = held_out(best(out));
+            better += h > bar;
+            gain += (h - bar) / 5.0;
+        }
+        EXPECT_GE(better, 4) << "start " << bar;
+        EXPECT_GT(gain, 0.05) << "start " << bar;
+    }
+}
+
+TEST_F(StructureSearch, MapElitesExportsItsArchive) {
+    const Method& m = methods()[1];
+    ASSERT_EQ(run(search("me", config(m, 80))).code, 0) << slurp(path("stderr"));
+    const json a = json::parse(slurp(path("me/archive.json")));
+    EXPECT_EQ(a["schema"], "droptort.archive/1");
+    ASSERT_EQ(a["axes"].size(), 2u);
+    EXPECT_EQ(a["axes"][0]["name"], "touched");
+    EXPECT_EQ(a["axes"][1]["name"], "porosity");
+    ASSERT_GE(a["elites"].size(), 2u);  // the start and at least one other cell
+    std::set<int> cells;
+    double top = -1e300;
+    for (const json& e : a["elites"]) {
+        EXPECT_TRUE(cells.insert(e["cell"].get<int>()).second) << "one elite per cell";
+        EXPECT_LT(e["cell"].get<int>(), 25);
+        EXPECT_EQ(e["medium"]["schema"], "droptort.medium/1");
+        // The descriptors are the elite's own: its porosity axis value is its medium's.
+        EXPECT_NEAR(e["porosity"].get<double>(), e["medium"]["porosity"].get<double>(), 1e-12);
+        top = std::max(top, e["value"].get<double>());
+    }
+    // The best feasible layout always holds its cell: the archive's top is the search's best.
+    EXPECT_EQ(top, best("me")["value"].get<double>());
+    EXPECT_EQ(a["elites"][a["best"].get<std::size_t>()]["value"].get<double>(), top);
+    EXPECT_TRUE(fs::exists(path("me/archive.png")));
+}
+
+TEST_F(StructureSearch, BadSettingsNameTheField) {
+    write("r.json", R"({"optimizer": "path-guided", "optimizer_settings": {"relocate": 2}})");
+    expect_one_line_error(run(search("x", path("r.json"))), "optimizer_settings.relocate: must be in [0, 1]");
+    write("b.json", R"({"optimizer": "map-elites", "optimizer_settings": {"bins": 0}})");
+    expect_one_line_error(run(search("x", path("b.json"))), "optimizer_settings.bins: must be");
+    write("e.json", R"({"encoding": {"kind": "spiral"}})");
+    expect_one_line_error(run(search("x", path("e.json"))), "encoding.kind: must be \"none\" or \"chains\"");
+    write("c.json", R"({"encoding": {"kind": "chains", "chains": 500}})");
+    expect_one_line_error(run(search("x", path("c.json"))), "encoding.chains: must be");
+    write("k.json", R"({"encoding": {"kind": "chains", "links": 2}})");
+    expect_one_line_error(run(search("x", path("k.json"))), "encoding.links");
+    write("x.json", R"({"encoding": {"kind": "chains"}, "restrict": {"distance": 0.1}})");
+    expect_one_line_error(run(search("x", path("x.json"))), "encoding: cannot be combined");
+    EXPECT_FALSE(fs::exists(path("x/best.json")));
+}
+
+Medium two_radii_medium(bool periodic) {
+    Medium m;
+    m.domain.periodic_x = periodic;
+    for (int i = 0; i < 10; ++i) m.grains.push_back({0.5, 0.5, i % 2 ? 0.03 : 0.05});
+    return m;
+}
+
+TEST(ChainEncoding, DecodesChainsOfTheGivenGrains) {
+    const Medium m = two_radii_medium(true);
+    // Two chains, weights 0.75 and 0.75: the sum is above 1, so they take 5 grains each.
+    const std::vector<double> p = {0.1, 0.9, 0.0, 1.0, 0.0, 0.75,    // along +x, touching
+                                   0.5, 0.5, -1.5707963267948966, 0.5, 0.0, 0.75};  // straight down, overlapping
+    const std::vector<double> x = decode_chains(m, 2, p);
+    ASSERT_EQ(x.size(), 20u);
+    EXPECT_DOUBLE_EQ(x[0], 0.1);
+    EXPECT_DOUBLE_EQ(x[1], 0.9);
+    double cx = 0.1;
+    for (int g = 1; g < 5; ++g) {
+        cx += m.grains[g - 1].r + m.grains[g].r;  // spacing 1: touching
+        const double wrapped = cx - std::floor(cx);
+        EXPECT_NEAR(x[2 * g], wrapped, 1e-12) << g;  // periodic x wraps
+        EXPECT_NEAR(x[2 * g + 1], 0.9, 1e-12) << g;
+    }
+    EXPECT_DOUBLE_EQ(x[10], 0.5);  // chain 2 starts at its own (x, y)
+    EXPECT_NEAR(x[13], 0.5 - 0.5 * (m.grains[5].r + m.grains[6].r), 1e-12);
+    EXPECT_NEAR(x[12], 0.5, 1e-12);
+    // Weights 0.375 and 0.125: shares 3.75 and 1.25 -> 4 and 1 (largest remainder), and the
+    // other 5 grains stay where the medium has them.
+    std::vector<double> q = p;
+    q[5] = 0.375;
+    q[11] = 0.125;
+    const std::vector<double> e = decode_chains(m, 2, q);
+    EXPECT_DOUBLE_EQ(e[8], 0.5);  // 4 grains in chain 1, then chain 2's one grain
+    EXPECT_DOUBLE_EQ(e[9], 0.5);
+    for (int g = 5; g < 10; ++g) {  // grains no chain takes keep the given medium's place
+        EXPECT_EQ(e[2 * g], m.grains[g].x) << g;
+        EXPECT_EQ(e[2 * g + 1], m.grains[g].y) << g;
+    }
+    // All weights 0: the given medium itself.
+    q[5] = q[11] = 0.0;
+    const std::vector<double> z = decode_chains(m, 2, q);
+    for (int g = 0; g < 10; ++g) EXPECT_EQ(z[2 * g], m.grains[g].x);
+}
+
+TEST(ChainEncoding, ReflectsAtWallsAndAtTheBottom) {
+    const Medium m = two_radii_medium(false);
+    // One chain along +x from x = 0.9 with spacing 1.5: it reaches the wall and comes back.
+    const std::vector<double> p = {0.9, 0.02, -0.3, 1.5, 0.0, 1.0};
+    const std::vector<double> x = decode_chains(m, 1, p);
+    for (int g = 0; g < 10; ++g) {
+        EXPECT_GE(x[2 * g], 0.0);
+        EXPECT_LE(x[2 * g], 1.0);
+        EXPECT_GE(x[2 * g + 1], 0.0);  // reflected at y = 0
+        EXPECT_LE(x[2 * g + 1], 1.0);
+    }
+    EXPECT_LT(x[2 * 9], 0.9);  // came back from the wall
+}
+
+TEST(ChainEncoding, StartPointIsDrawnInTheBoxFromTheSeed) {
+    const Medium m = two_radii_medium(true);
+    struct Flat final : Objective {
+        SearchSpace s;
+        Evaluation evaluate(std::span<const double>) const override { return {}; }
+        const SearchSpace& space() const override { return s; }
+        std::string name() const override { return "flat"; }
+        nlohmann::json settings() const override { return json::object(); }
+        double constraint(std::span<const double>) const override { return 0.0; }
+    } flat;
+    EncodingSettings s;
+    s.kind = "chains";
+    s.chains = 3;
+    const EncodedObjective a(flat, m, s, 1), b(flat, m, s, 1), c(flat, m, s, 2);
+    ASSERT_EQ(a.space().size(), 18u);
+    EXPECT_EQ(a.space().start, b.space().start);
+    EXPECT_NE(a.space().start, c.space().start);
+    for (std::size_t k = 0; k < 18; ++k) {
+        EXPECT_GE(a.space().start[k], a.space().lower[k]);
+        EXPECT_LE(a.space().start[k], a.space().upper[k]);
+    }
+    s.chains = 11;  // more chains than grains
+    EXPECT_THROW(EncodedObjective(flat, m, s, 1), InputError);
+}
+
+}  // namespace
+}  // namespace droptort
