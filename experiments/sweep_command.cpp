@@ -16,6 +16,7 @@
 #include "core/simulation.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/file_io.hpp"
+#include "experiments/progress_line.hpp"
 #include "experiments/fits.hpp"
 #include "experiments/render.hpp"
 #include "experiments/sweep.hpp"
@@ -220,6 +221,7 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         long sims = 0, steps = 0;
         auto last = t0;
         const std::size_t before = outcomes.size();
+        ProgressLine line = ProgressLine::for_stderr();
         tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
             const int t = todo[k];
             MediumOutcome m = run_medium(c, t / c.media, t % c.media, eq.area);
@@ -234,13 +236,15 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
                 last = now;
                 const double el = std::chrono::duration<double>(now - t0).count();
                 const double per = el / static_cast<double>(outcomes.size() - before);
-                std::fprintf(stderr, "\rsweep: %zu/%zu media, %.0f droplets/s, %.1f ns/point-step (all cores), ~%.0f s left   ",
-                             outcomes.size(), done.size(), sims / el, el * 1e9 / (static_cast<double>(steps) * c.params.np),
-                             per * static_cast<double>(done.size() - outcomes.size()));
+                char buf[200];
+                std::snprintf(buf, sizeof buf, "sweep: %zu/%zu media, %.0f droplets/s, %.1f ns/point-step (all cores), ~%.0f s left",
+                              outcomes.size(), done.size(), sims / el, el * 1e9 / (static_cast<double>(steps) * c.params.np),
+                              per * static_cast<double>(done.size() - outcomes.size()));
+                line.update(buf, el);
             }
         });
         std::fclose(ck);
-        if (!global.quiet && !todo.empty()) std::fprintf(stderr, "\n");
+        if (!global.quiet) line.finish();
         const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::sort(outcomes.begin(), outcomes.end(), [](const MediumOutcome& a, const MediumOutcome& b) {
             return std::tie(a.porosity_index, a.medium) < std::tie(b.porosity_index, b.medium);
