@@ -174,7 +174,7 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
     r.best_layout = layout;
     r.held_out = held_out_robustness(with_layout(start, layout), c.params, c.held_out, seed);
     for (const RobustnessLevel& l : r.held_out)
-        if (l.epsilon == c.headline_epsilon) r.headline = l.mean;
+        if (!l.inlet && l.epsilon == c.headline_epsilon) r.headline = l.mean;
     return r;
 }
 
@@ -276,6 +276,7 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
         std::snprintf(name, sizeof name, "%g", e);
         runs << ",heldout_mean_" << name << ",heldout_stuck_" << name;
     }
+    if (c.held_out.inlet) runs << ",heldout_mean_inlet,heldout_stuck_inlet";
     runs << ",wall_seconds\n";
     for (const RunKey& k : keys) {
         const RunResult& r = results[static_cast<std::size_t>(k.run)];
@@ -394,6 +395,18 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
                 for (const RunResult* r : rs) m.push_back(r->held_out.at(l).mean);
                 by_eps.push_back({{"epsilon", c.held_out.epsilons[l]},
                                   {"mean_t", describe_json(stats::describe(m))}});
+            }
+            if (c.held_out.inlet) {  // the level after the epsilons
+                std::vector<double> m, stuck;
+                for (const RunResult* r : rs) {
+                    const RobustnessLevel& l = r->held_out.at(c.held_out.epsilons.size());
+                    m.push_back(l.mean);
+                    stuck.push_back(l.stuck_fraction);
+                }
+                by_eps.push_back({{"level", "inlet"},
+                                  {"epsilon", nullptr},
+                                  {"mean_t", describe_json(stats::describe(m))},
+                                  {"stuck_fraction", describe_json(stats::describe(stuck))}});
             }
             json tj = json::array();
             std::vector<long> pairs;

@@ -21,6 +21,7 @@
 #include "experiments/compare_config.hpp"
 #include "experiments/ctrl_c.hpp"
 #include "experiments/file_io.hpp"
+#include "experiments/progress_line.hpp"
 
 namespace droptort {
 
@@ -93,6 +94,11 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<char> done(keys.size(), 0);
         for (std::size_t i = 0; i < keys.size(); ++i)
             if (saved_runs.runs[i]) {
+                const std::size_t levels = c.held_out.epsilons.size() + (c.held_out.inlet ? 1 : 0);
+                if (saved_runs.runs[i]->held_out.size() != levels)
+                    throw InputError(ckpt.string(), "run " + std::to_string(i) + " has " +
+                                                        std::to_string(saved_runs.runs[i]->held_out.size()) +
+                                                        " held-out levels, the config gives " + std::to_string(levels));
                 done[i] = 1;
                 results[i] = std::move(*saved_runs.runs[i]);
             }
@@ -117,24 +123,27 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::atomic<bool> finished{false};
         const auto t0 = std::chrono::steady_clock::now();
         const long total_evals = static_cast<long>(todo.size()) * c.evaluations;
-        std::thread progress_line([&] {
+        std::thread progress_thread([&] {
             if (global.quiet || todo.empty()) return;
-            while (!finished) {
+            ProgressLine line = ProgressLine::for_stderr();
+            for (bool last = false; !last;) {  // a final line with the totals
                 for (int i = 0; i < 10 && !finished; ++i)
                     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                last = finished;
                 const double el =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 const long n = progress.evaluations.load();
                 const double left =
                     n > 0 ? el * static_cast<double>(total_evals - n) / static_cast<double>(n)
                           : 0.0;
-                std::fprintf(
-                    stderr,
-                    "\rcompare: %ld/%zu runs, %ld/%ld evaluations, %.0f s, ~%.0f s left%s   ",
-                    runs_done.load(), keys.size(), n, total_evals, el, std::max(0.0, left),
-                    g_interrupted ? " (stopping after the runs in flight)" : "");
+                char buf[300];
+                std::snprintf(buf, sizeof buf,
+                              "compare: %ld/%zu runs, %ld/%ld evaluations, %.0f s, ~%.0f s left%s",
+                              runs_done.load(), keys.size(), n, total_evals, el, std::max(0.0, left),
+                              g_interrupted ? " (stopping after the runs in flight)" : "");
+                line.update(buf, el);
             }
-            std::fprintf(stderr, "\n");
+            line.finish();
         });
         std::mutex mu;
         std::exception_ptr failure;
@@ -164,7 +173,7 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
             ++runs_done;
         });
         finished = true;
-        progress_line.join();
+        progress_thread.join();
         signal(SIGINT, SIG_DFL);
         std::fclose(ck);
         if (failure) std::rethrow_exception(failure);

@@ -192,6 +192,7 @@ CompareConfig compare_config_from_json(const nlohmann::json& j, const std::strin
         ho.get("starts", c.held_out.starts);
         ho.get("epsilons", c.held_out.epsilons);
         ho.get("headline_epsilon", c.headline_epsilon);
+        ho.get("inlet", c.held_out.inlet);
         ho.finish();
         try {
             c.held_out.validate();
@@ -251,7 +252,8 @@ nlohmann::json compare_config_to_json(const CompareConfig& c) {
             {"held_out",
              {{"starts", c.held_out.starts},
               {"epsilons", c.held_out.epsilons},
-              {"headline_epsilon", c.headline_epsilon}}},
+              {"headline_epsilon", c.headline_epsilon},
+              {"inlet", c.held_out.inlet}}},
             {"params", params_to_json(c.params)}};
 }
 

@@ -33,13 +33,20 @@ void stroke_wrapped_path(cairo_t* cr, const std::vector<PathPoint>& path, double
 void render_png(const std::string& path, const Medium& m, const std::vector<DropletResult>& drops,
                 double start_y, const RenderOptions& opt) {
     const double W = m.domain.width, H = m.domain.height;
-    double y_lo = -0.12 * H, y_hi = start_y + 0.06 * H;
+    const double margin = 0.04 * W;
+    const double s = opt.width_px / (W + 2 * margin);
+    // The subtitle's lines ('\n' separates them), 16 px each above the usual top.
+    std::vector<std::string> sub_lines;
+    for (std::size_t from = 0; !opt.subtitle.empty() && from <= opt.subtitle.size();) {
+        const std::size_t nl = std::min(opt.subtitle.find('\n', from), opt.subtitle.size());
+        sub_lines.push_back(opt.subtitle.substr(from, nl - from));
+        from = nl + 1;
+    }
+    double y_lo = -0.12 * H, y_hi = start_y + 0.06 * H + 16.0 * static_cast<double>(sub_lines.size()) / s;
     for (const DropletResult& d : drops)
         for (const PathPoint& q : d.path) y_lo = std::min(y_lo, q.y - 0.05 * H);
     for (const auto& path : opt.thin_paths)
         for (const PathPoint& q : path) y_lo = std::min(y_lo, q.y - 0.05 * H);
-    const double margin = 0.04 * W;
-    const double s = opt.width_px / (W + 2 * margin);
     const int w_px = opt.width_px;
     const int h_px = static_cast<int>(std::ceil((y_hi - y_lo) * s));
     cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w_px, h_px);
@@ -55,8 +62,11 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
     cairo_rectangle(cr, 0, 0, W, H);
     cairo_fill(cr);
 
+    const bool has_thick = opt.thick >= 0 && static_cast<std::size_t>(opt.thick) < drops.size();
     std::set<int> touched;
-    for (const DropletResult& d : drops) touched.insert(d.touched_grains.begin(), d.touched_grains.end());
+    for (std::size_t i = 0; i < drops.size(); ++i)
+        if (!has_thick || i == static_cast<std::size_t>(opt.thick))
+            touched.insert(drops[i].touched_grains.begin(), drops[i].touched_grains.end());
     cairo_save(cr);
     cairo_rectangle(cr, 0, -H, W, 3 * H);  // periodic images are cut at the box's sides
     cairo_clip(cr);
@@ -96,14 +106,21 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
         cairo_set_line_width(cr, 0.8 * px);
         draw_path(path);
     }
-    const bool single = drops.size() == 1;
-    for (const DropletResult& d : drops) {
+    // The thick droplet last, on top of the thin ones.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < drops.size(); ++i)
+        if (!has_thick || i != static_cast<std::size_t>(opt.thick)) order.push_back(i);
+    if (has_thick) order.push_back(static_cast<std::size_t>(opt.thick));
+    for (std::size_t i : order) {
+        const DropletResult& d = drops[i];
+        const bool single = has_thick ? i == static_cast<std::size_t>(opt.thick) : drops.size() == 1;
         if (d.path.empty()) continue;
-        if (d.status == Status::exited) cairo_set_source_rgba(cr, 0.05, 0.25, 0.8, single ? 1.0 : 0.5);
-        else cairo_set_source_rgba(cr, 0.8, 0.2, 0.1, single ? 1.0 : 0.5);
+        const double alpha = single ? 1.0 : has_thick ? 0.4 : 0.5;
+        if (d.status == Status::exited) cairo_set_source_rgba(cr, 0.05, 0.25, 0.8, alpha);
+        else cairo_set_source_rgba(cr, 0.8, 0.2, 0.1, alpha);
         cairo_set_line_width(cr, (single ? 2.5 : 1.0) * px);
         draw_path(d.path);
-        if (!d.ring_x.empty()) {
+        if (!d.ring_x.empty() && (!has_thick || single)) {  // beside a thick droplet only its ring
             const double shift = wrap(d.path.back().x) - d.path.back().x;
             cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
             cairo_set_line_width(cr, 1.5 * px);
@@ -128,6 +145,11 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
         cairo_set_font_size(cr, 14);
         cairo_move_to(cr, 8, 18);
         cairo_show_text(cr, opt.title.c_str());
+        cairo_set_font_size(cr, 12);
+        for (std::size_t i = 0; i < sub_lines.size(); ++i) {
+            cairo_move_to(cr, 8, 34 + 16 * static_cast<double>(i));
+            cairo_show_text(cr, sub_lines[i].c_str());
+        }
     }
     cairo_destroy(cr);
     const cairo_status_t st = cairo_surface_write_to_png(surf, path.c_str());

@@ -11,8 +11,12 @@ namespace droptort {
 struct RenderOptions {
     int width_px = 700;       // pixels across the domain width
     std::string title;        // drawn top left when not empty
+    std::string subtitle;     // lines under the title ('\n' between them) when not empty
     // Drawn thin and grey under the droplets' paths (e.g. earlier accepted layouts' paths).
     std::vector<std::vector<PathPoint>> thin_paths;
+    // >= 0: drops[thick] is drawn thick and on top, every other droplet thin, and only the
+    // grains it touched are shaded. -1: one droplet is thick, several are all thin.
+    int thick = -1;
 };
 
 // Writes a PNG to 'path' (directly; callers wanting atomicity pass a temporary path).

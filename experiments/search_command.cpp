@@ -1,6 +1,8 @@
 // droptort search: an optimizer against a tortuosity objective under one budget; writes
 // best.json (droptort.best/1), trace.csv, best.png and a checkpoint that --resume continues.
+#include <algorithm>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,12 +11,14 @@
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
+#include "core/json_object.hpp"
 #include "core/simulation.hpp"
 #include "core/union_area.hpp"
 #include "experiments/best_file.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/ctrl_c.hpp"
 #include "experiments/file_io.hpp"
+#include "experiments/progress_line.hpp"
 #include "experiments/render.hpp"
 #include "experiments/search_checkpoint.hpp"
 #include "experiments/search_config.hpp"
@@ -41,30 +45,120 @@ struct SearchFlags {
     bool resume = false;
 };
 
-// The config of this run: a fresh one from --config and flags, or on --resume the saved one
-// with only the budget extendable.
-SearchConfig resolve_config(const SearchFlags& f, const fs::path& out) {
+// The config --config and the flags give (without --resume's saved config).
+SearchConfig config_from_flags(const SearchFlags& f) {
     SearchConfig c;
-    if (f.resume) {
-        if (!f.config.empty() || !f.medium.empty() || !f.optimizer.empty() || !f.objective.empty() ||
-            f.starts || f.jitter >= 0.0 || f.seed_given)
-            throw InputError("--resume", "continues the saved search; only --evaluations and --time may change");
-        const fs::path saved = out / "config.json";
-        if (!fs::exists(saved)) throw InputError("--resume", "no search to resume in '" + out.string() + "' (no config.json)");
-        c = search_config_from_json(read_json_file(saved.string(), "--resume"), saved.string());
-    } else if (!f.config.empty()) {
-        c = search_config_from_json(read_json_file(f.config, "--config"), f.config);
-    }
+    if (!f.config.empty()) c = search_config_from_json(read_json_file(f.config, "--config"), f.config);
     if (!f.medium.empty()) c.medium = f.medium;
     if (!f.optimizer.empty()) c.optimizer = f.optimizer;
     if (!f.objective.empty()) c.objective.kind = f.objective;
     if (f.starts) c.objective.starts = f.starts;
     if (f.jitter >= 0.0) c.objective.jitter = f.jitter;
     if (f.seed_given) c.seed = f.seed;
-    if (f.evaluations) c.evaluations = f.evaluations;
-    if (f.seconds >= 0.0) c.seconds = f.seconds;
     if (f.starts && !c.objective.offsets.empty() && static_cast<int>(c.objective.offsets.size()) != f.starts)
         c.objective.offsets.clear();
+    return c;
+}
+
+std::string json_text(const nlohmann::json& v) {
+    return v.is_number() ? number_text(v.get<double>()) : v.dump();
+}
+
+// The first path where two JSON values differ ("" when equal).
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
+    if (a.is_object() && b.is_object()) {
+        for (auto it = a.begin(); it != a.end(); ++it) {
+            const std::string p = path.empty() ? it.key() : path + "." + it.key();
+            if (!b.contains(it.key())) return p;
+            if (std::string d = first_difference(it.value(), b[it.key()], p); !d.empty()) return d;
+        }
+        for (auto it = b.begin(); it != b.end(); ++it)
+            if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+        return "";
+    }
+    if (a.is_number() && b.is_number()) return a.get<double>() == b.get<double>() ? "" : path;
+    return a == b ? "" : path;
+}
+
+nlohmann::json at_path(const nlohmann::json& j, const std::string& path) {
+    const nlohmann::json* v = &j;
+    std::size_t from = 0;
+    while (from <= path.size()) {
+        const std::size_t dot = std::min(path.find('.', from), path.size());
+        const std::string key = path.substr(from, dot - from);
+        if (!v->is_object() || !v->contains(key)) return nullptr;
+        v = &(*v)[key];
+        from = dot + 1;
+    }
+    return *v;
+}
+
+// The same grains in the same domain (provenance and stored porosity aside).
+bool same_layout(const Medium& a, const Medium& b) {
+    auto same = [](const Grain& g, const Grain& h) { return g.x == h.x && g.y == h.y && g.r == h.r; };
+    return a.domain.width == b.domain.width && a.domain.height == b.domain.height &&
+           a.domain.periodic_x == b.domain.periodic_x && a.overlapping == b.overlapping &&
+           std::equal(a.grains.begin(), a.grains.end(), b.grains.begin(), b.grains.end(), same);
+}
+
+// --resume: the saved config. A search flag may be repeated with the saved value (so the
+// command that started the search, with --resume added, continues it); a different value is
+// an error naming the flag. Only the budget (--evaluations, --time) may change.
+SearchConfig resume_config(const SearchFlags& f, const fs::path& out) {
+    const fs::path saved_file = out / "config.json";
+    if (!fs::exists(saved_file)) throw InputError("--resume", "no search to resume in '" + out.string() + "' (no config.json)");
+    SearchConfig c = search_config_from_json(read_json_file(saved_file.string(), "--resume"), saved_file.string());
+    auto differs = [](const char* flag, const std::string& saved, const std::string& given) {
+        return InputError(flag, "differs from the saved search (saved " + saved + ", given " + given +
+                                    "); --resume may change only --evaluations and --time");
+    };
+    auto quoted = [](const std::string& s) { return "\"" + s + "\""; };
+    if (!f.optimizer.empty() && f.optimizer != c.optimizer) throw differs("--optimizer", quoted(c.optimizer), quoted(f.optimizer));
+    if (!f.objective.empty() && f.objective != c.objective.kind)
+        throw differs("--objective", quoted(c.objective.kind), quoted(f.objective));
+    if (f.starts && f.starts != c.objective.starts)
+        throw differs("--starts", std::to_string(c.objective.starts), std::to_string(f.starts));
+    if (f.jitter >= 0.0 && f.jitter != c.objective.jitter)
+        throw differs("--jitter", number_text(c.objective.jitter), number_text(f.jitter));
+    if (f.seed_given && f.seed != c.seed) throw differs("--seed", std::to_string(c.seed), std::to_string(f.seed));
+    if (!f.config.empty() || !f.medium.empty()) {
+        // What --config and the flags given resolve to must be the saved search: a flag the
+        // search was started with is repeated too (an absent flag does not mean "as saved"
+        // here, or an edited config could pass unnoticed).
+        const SearchConfig given = config_from_flags(f);
+        const char* flag = f.medium.empty() ? "--config" : "--medium";
+        const std::string hint = "; repeat the flags the search was started with (--resume may change only "
+                                 "--evaluations and --time)";
+        // The media by content, whatever file (or embedded default) they come from.
+        if (!same_layout(resolve_medium(given), resolve_medium(c)))
+            throw InputError(flag, std::string("gives another medium than the saved search's") +
+                                       (f.medium.empty() ? " (a --medium flag too?)" : "") + hint);
+        if (!f.config.empty()) {
+            // Everything but the medium (compared above) and the budget (which may change).
+            nlohmann::json a = search_config_to_json(c), b = search_config_to_json(given);
+            for (nlohmann::json* j : {&a, &b}) {
+                j->erase("medium");
+                (*j)["budget"].erase("evaluations");
+                (*j)["budget"].erase("seconds");
+            }
+            if (const std::string d = first_difference(a, b, ""); !d.empty())
+                throw InputError("--config", "differs from the saved search at " + d + " (saved " +
+                                                 json_text(at_path(a, d)) + ", given " + json_text(at_path(b, d)) + ")" + hint);
+        }
+    }
+    return c;
+}
+
+// The config of this run: a fresh one from --config and flags, or on --resume the saved one
+// with only the budget extendable.
+SearchConfig resolve_config(const SearchFlags& f, const fs::path& out) {
+    SearchConfig c = f.resume ? resume_config(f, out) : config_from_flags(f);
+    if (f.evaluations) {
+        c.evaluations = f.evaluations;
+        c.evaluations_given = true;
+    }
+    if (f.seconds >= 0.0) c.seconds = f.seconds;
+    apply_budget_defaults(c);  // --time alone: a wall-time budget, no evaluation limit
     try {
         c.objective.validate();
     } catch (const InputError& e) {
@@ -88,11 +182,13 @@ void write_trace_row(std::FILE* f, const EvalRecord& r) {
 
 std::string robustness_lines(const std::vector<RobustnessLevel>& levels) {
     std::string s;
-    char buf[256];
+    char buf[256], name[32];
     for (const RobustnessLevel& r : levels) {
+        if (r.inlet) std::snprintf(name, sizeof name, "inlet");
+        else std::snprintf(name, sizeof name, "eps %-7.0e", r.epsilon);
         std::snprintf(buf, sizeof buf,
-                      "  eps %-7.0e mean %.4f (stuck as 0), exited %.4f, median %.4f, min %.4f, stuck %.1f%%, failed %d\n",
-                      r.epsilon, r.mean, r.mean_exited, r.median, r.min, 100.0 * r.stuck_fraction, r.failed);
+                      "  %-11s mean %.4f (stuck as 0), exited %.4f, median %.4f, min %.4f, stuck %.1f%%, failed %d\n",
+                      name, r.mean, r.mean_exited, r.median, r.min, 100.0 * r.stuck_fraction, r.failed);
         s += buf;
     }
     return s;
@@ -193,21 +289,25 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
 
         std::atomic<bool> done{false};
         const double t_begin = ev.elapsed();
-        std::thread progress_line([&] {
+        std::thread progress_thread([&] {
             if (global.quiet) return;
+            ProgressLine line = ProgressLine::for_stderr();
+            const bool unlimited = c.evaluations >= kUnlimitedEvaluations;
             for (bool last = false; !last;) {  // at least one line, and a final one with the totals
                 for (int i = 0; i < 10 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
                 last = done;
                 const long n = progress.evaluations.load();
                 const double t = ev.elapsed(), best = progress.best.load();
                 const double rate = std::max(0L, n - replayed) / std::max(1e-9, t - t_begin);
-                double left = (c.evaluations - n) / std::max(rate, 1e-9);
+                double left = unlimited ? 1e300 : (c.evaluations - n) / std::max(rate, 1e-9);
                 if (c.seconds > 0.0) left = std::min(left, c.seconds - t);
-                std::fprintf(stderr, "\rsearch: %ld/%ld evaluations (%ld failed), best %s, %.1f eval/s, ~%.0f s left   ",
-                             n, c.evaluations, progress.failed.load(), best > -1e300 ? std::to_string(best).c_str() : "-",
-                             rate, std::max(0.0, left));
+                char buf[300];
+                std::snprintf(buf, sizeof buf, "search: %ld%s evaluations (%ld failed), best %s, %.1f eval/s, ~%.0f s left",
+                              n, unlimited ? "" : ("/" + std::to_string(c.evaluations)).c_str(), progress.failed.load(),
+                              best > -1e300 ? std::to_string(best).c_str() : "-", rate, std::max(0.0, left));
+                line.update(buf, t);
             }
-            std::fprintf(stderr, "\n");
+            line.finish();
         });
         std::exception_ptr failure;
         try {
@@ -217,7 +317,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             failure = std::current_exception();
         }
         done = true;
-        progress_line.join();
+        progress_thread.join();
         signal(SIGINT, SIG_DFL);
         std::fclose(ck);
         std::fclose(tr);
@@ -264,24 +364,65 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         };
         PendingFile best_file(out / "best.json");
         best_file.write(bj.dump(1) + "\n");
-        // Fig. 6 of the paper: the best path thick, earlier accepted layouts' paths thin.
+        // best.png: the best layout with the paths of its held-out starts (a subset of the
+        // largest-epsilon level's and of the inlet level's, thin), the middle start thick: where
+        // droplets go, not only the one the paper's objective follows.
+        const auto held_starts = held_out_starts(best_medium, c.robustness, c.seed);
+        const RobustnessLevel* headline = nullptr;  // the largest epsilon (1e-3 by default)
+        const RobustnessLevel* inlet = nullptr;
+        std::vector<double> eps_xs, inlet_xs;
+        auto every_nth = [](const std::vector<double>& xs, std::size_t at_most) {
+            std::vector<double> v;
+            for (std::size_t i = 0; i < std::min(at_most, xs.size()); ++i) v.push_back(xs[i * xs.size() / std::min(at_most, xs.size())]);
+            return v;
+        };
+        for (std::size_t l = 0; l < robustness.size(); ++l) {
+            if (robustness[l].inlet) {
+                inlet = &robustness[l];
+                inlet_xs = every_nth(held_starts[l], 25);
+            } else if (!headline || robustness[l].epsilon > headline->epsilon) {
+                headline = &robustness[l];
+                eps_xs = every_nth(held_starts[l], 20);
+            }
+        }
+        std::vector<double> xs{mid[0]};
+        xs.insert(xs.end(), eps_xs.begin(), eps_xs.end());
+        xs.insert(xs.end(), inlet_xs.begin(), inlet_xs.end());
+        std::vector<DropletResult> drops = simulate_droplets(best_medium, c.params, xs, so);
+        char title[240], held[200] = "", legend[200];
+        std::snprintf(title, sizeof title, "%s, %s objective: value %.4f, T(middle) %.4f%s", optimizer->name().c_str(),
+                      objective.name().c_str(), best.e.value, single.tortuosity,
+                      single.status == Status::exited ? "" : (std::string(" ") + to_string(single.status)).c_str());
+        if (headline)
+            std::snprintf(held, sizeof held, "held-out mean T %.4f at eps %.0e (stuck %.0f%%)", headline->mean,
+                          headline->epsilon, 100.0 * headline->stuck_fraction);
+        if (inlet)
+            std::snprintf(held + std::strlen(held), sizeof held - std::strlen(held), "%s%.4f across the inlet (stuck %.0f%%)",
+                          headline ? ", " : "held-out mean T ", inlet->mean, 100.0 * inlet->stuck_fraction);
+        std::snprintf(legend, sizeof legend,
+                      "thick: the middle start; thin: %zu held-out starts at eps %.0e, %zu across the inlet; red: stuck",
+                      eps_xs.size(), headline ? headline->epsilon : 0.0, inlet_xs.size());
         RenderOptions ro;
+        ro.title = title;
+        ro.subtitle = std::string(held) + "\n" + legend;
+        ro.thick = 0;
+        PendingFile png(out / "best.png");
+        render_png(png.temp_path().string(), best_medium, drops, start_height(best_medium, c.params), ro);
+        // accepted.png: the paper's Fig. 6, the best path thick, earlier accepted layouts' paths thin.
+        RenderOptions fig6;
         const auto& imps = ev.improvements();
         const std::size_t from = imps.size() > 40 ? imps.size() - 40 : 0;
         for (std::size_t i = from; i + 1 < imps.size(); ++i) {
             const Medium m = with_layout(start, full_layout(imps[i].layout));
-            ro.thin_paths.push_back(simulate_droplets(m, c.params, mid, so).front().path);
+            fig6.thin_paths.push_back(simulate_droplets(m, c.params, mid, so).front().path);
         }
-        char title[200];
-        std::snprintf(title, sizeof title, "%s, %s objective: value %.4f, T(middle) %.4f%s, held-out mean %.4f",
-                      optimizer->name().c_str(), objective.name().c_str(), best.e.value, single.tortuosity,
-                      single.status == Status::exited ? "" : (std::string(" ") + to_string(single.status)).c_str(),
-                      robustness.back().mean);
-        ro.title = title;
-        PendingFile png(out / "best.png");
-        render_png(png.temp_path().string(), best_medium, {single}, start_height(best_medium, c.params), ro);
+        fig6.title = title;
+        fig6.subtitle = std::string(held) + "\nthick: the middle start; thin: the middle start in the layouts accepted before (the paper's Fig. 6)";
+        PendingFile accepted_png(out / "accepted.png");
+        render_png(accepted_png.temp_path().string(), best_medium, {single}, start_height(best_medium, c.params), fig6);
         best_file.commit();
         png.commit();
+        accepted_png.commit();
         fs::rename(trace_partial, out / "trace.csv");
         if (!global.quiet) {
             std::printf("%s with the %s objective: %ld evaluations (%s, %ld failed), best value %.6f at evaluation %ld, "
@@ -289,9 +430,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
                         optimizer->name().c_str(), objective.name().c_str(), ev.count(),
                         failure ? "error" : ev.stop_reason().c_str(), ev.failed(), best.e.value, best.index, single.tortuosity,
                         to_string(single.status), best_medium.porosity, full.start_porosity());
-            std::printf("held-out robustness (%d fresh starts):\n%s", c.robustness.starts,
+            std::printf("held-out robustness (%d fresh starts per level%s):\n%s", c.robustness.starts,
+                        c.robustness.inlet ? "; inlet: spread over the whole top width" : "",
                         robustness_lines(robustness).c_str());
-            std::printf("wrote %s/best.json, best.png, trace.csv\n", out.string().c_str());
+            std::printf("wrote %s/best.json, best.png, accepted.png, trace.csv\n", out.string().c_str());
         }
         if (failure) std::rethrow_exception(failure);
         return g_interrupted ? 130 : 0;

@@ -64,7 +64,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
     }
     if (const nlohmann::json* b = o.raw("budget")) {
         JsonObject bo(*b, o.path_of("budget"));
-        bo.get("evaluations", c.evaluations);
+        c.evaluations_given = bo.get("evaluations", c.evaluations);
         bo.get("seconds", c.seconds);
         double t;
         if (bo.get("target", t)) c.target = t;
@@ -84,12 +84,18 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
         JsonObject ro(*r, o.path_of("robustness"));
         ro.get("starts", c.robustness.starts);
         ro.get("epsilons", c.robustness.epsilons);
+        ro.get("inlet", c.robustness.inlet);
         ro.finish();
         c.robustness.validate();
     }
     o.get("seed", c.seed);
     o.finish();
+    apply_budget_defaults(c);
     return c;
+}
+
+void apply_budget_defaults(SearchConfig& c) {
+    if (c.seconds > 0.0 && !c.evaluations_given) c.evaluations = kUnlimitedEvaluations;
 }
 
 nlohmann::json search_config_to_json(const SearchConfig& c) {
@@ -101,7 +107,10 @@ nlohmann::json search_config_to_json(const SearchConfig& c) {
                         {"optimizer_settings", c.optimizer_settings},
                         {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
                         {"restrict", {{"distance", c.restrict_distance}}},
-                        {"robustness", {{"starts", c.robustness.starts}, {"epsilons", c.robustness.epsilons}}},
+                        {"robustness",
+                         {{"starts", c.robustness.starts},
+                          {"epsilons", c.robustness.epsilons},
+                          {"inlet", c.robustness.inlet}}},
                         {"seed", c.seed}};
     if (c.target) j["budget"]["target"] = *c.target;
     return j;

@@ -24,7 +24,10 @@ struct SearchConfig {
     ObjectiveSettings objective;
     std::string optimizer = "local-search";
     nlohmann::json optimizer_settings = nlohmann::json::object();
+    // The budget: whichever of evaluations and seconds comes first. A time budget alone
+    // (seconds > 0, evaluations never given) means no evaluation limit: apply_budget_defaults.
     long evaluations = 2000;
+    bool evaluations_given = false;  // by the config or a flag (not written: the saved config gives it)
     double seconds = 0.0;         // 0: no time limit
     std::optional<double> target;
     double restrict_distance = 0.0;  // > 0: only grains within this distance of the start's paths move
@@ -32,7 +35,13 @@ struct SearchConfig {
     std::uint64_t seed = 1;
 };
 
-// Parses a config document strictly (unknown keys and wrong types name their path).
+// The evaluation budget of a time budget alone: no limit that a search could reach.
+inline constexpr long kUnlimitedEvaluations = 1000000000L;
+// A time budget with no evaluation budget given: evaluations = kUnlimitedEvaluations.
+void apply_budget_defaults(SearchConfig& c);
+
+// Parses a config document strictly (unknown keys and wrong types name their path) and
+// applies apply_budget_defaults.
 SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json search_config_to_json(const SearchConfig& c);
 // The "objective" section alone (also stored in a best.json); validated.

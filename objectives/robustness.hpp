@@ -1,6 +1,7 @@
 #pragma once
 // Held-out robustness of a layout (DESIGN §4): T over N fresh starts x0 + ε u (offsets never
-// seen by a search) at several ε. This, not an objective's own value, judges a layout.
+// seen by a search) at several ε, and over N starts spread across the whole top width (the
+// `inlet` level). This, not an objective's own value, judges a layout.
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -13,7 +14,8 @@
 namespace droptort {
 
 struct RobustnessLevel {
-    double epsilon = 0.0;
+    bool inlet = false;         // the inlet level: starts across the width, no epsilon
+    double epsilon = 0.0;       // the jitter of x0 + ε u (unused by the inlet level)
     int starts = 0;
     double mean = 0.0;          // stuck and failed starts counted as T = 0
     double mean_exited = 0.0;   // over the starts that exited
@@ -26,16 +28,25 @@ struct RobustnessLevel {
 struct RobustnessSettings {
     int starts = 50;
     std::vector<double> epsilons = {1e-9, 1e-6, 1e-3};
+    bool inlet = true;  // also the inlet level (after the epsilon levels)
     void validate() const;
 };
 
-// Offsets come from a stream of 'seed' reserved for held-out starts, so they differ from
-// every objective's offsets.
+// The starts of every level, in report order: per epsilon x0 + ε u_k (x0 the middle), then,
+// if s.inlet, stratified across the top width: start k uniform in [k W / N, (k + 1) W / N).
+// All numbers come from a stream of 'seed' reserved for held-out starts (the offsets u_k
+// first, so the epsilon levels do not depend on the inlet switch), so they differ from every
+// objective's offsets.
+std::vector<std::vector<double>> held_out_starts(const Medium& m, const RobustnessSettings& s, std::uint64_t seed);
+
 std::vector<RobustnessLevel> held_out_robustness(const Medium& m, const SimParams& p,
                                                  const RobustnessSettings& s, std::uint64_t seed);
 
+// One object per level: {"level": "epsilon", "epsilon": ε, ...} or {"level": "inlet",
+// "epsilon": null, ...}.
 nlohmann::json robustness_to_json(const std::vector<RobustnessLevel>& levels);
-// Its inverse, strict: InputError naming the field under 'path' for anything else.
+// Its inverse, strict: InputError naming the field under 'path' for anything else. A level
+// without "level" (files written before the inlet level) is an epsilon level.
 std::vector<RobustnessLevel> robustness_from_json(const nlohmann::json& j, const std::string& path);
 
 }  // namespace droptort

@@ -196,10 +196,39 @@ TEST_F(CompareCli, TinyComparisonWritesConsistentOutputs) {
     };
     ASSERT_LT(col("heldout"), h.size());
     ASSERT_LT(col("heldout_mean_0.001"), h.size());
+    // The inlet level (on by default): its mean and stuck fraction, after the epsilons.
+    ASSERT_LT(col("heldout_mean_inlet"), h.size());
+    ASSERT_EQ(col("heldout_stuck_inlet"), col("heldout_mean_inlet") + 1);
+    EXPECT_EQ(col("heldout_mean_inlet"), col("heldout_stuck_0.001") + 1);
+    EXPECT_EQ(col("wall_seconds"), col("heldout_stuck_inlet") + 1);
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+        ASSERT_EQ(runs[i].size(), h.size());
+        const double stuck = std::stod(runs[i][col("heldout_stuck_inlet")]);
+        EXPECT_GE(stuck, 0.0);
+        EXPECT_LE(stuck, 1.0);
+        EXPECT_GE(std::stod(runs[i][col("heldout_mean_inlet")]), 0.0);
+    }
+    {  // the checkpoint's runs carry the inlet level, as best.json does
+        std::istringstream ck(slurp(path("c/checkpoint.jsonl")));
+        std::string line;
+        std::getline(ck, line);
+        ASSERT_TRUE(std::getline(ck, line));
+        const json run = json::parse(line);
+        ASSERT_EQ(run["held_out"].size(), 4u);
+        EXPECT_EQ(run["held_out"][3]["level"], "inlet");
+        EXPECT_TRUE(run["held_out"][3]["epsilon"].is_null());
+        EXPECT_EQ(run["held_out"][3]["starts"], 5);
+    }
+    EXPECT_EQ(json::parse(slurp(path("c/config.json")))["held_out"]["inlet"], true);
     const json s = summary("c");
     ASSERT_EQ(s["runs"], 8);
     ASSERT_EQ(s["objectives"].size(), 1u);
     const json& ob = s["objectives"][0];
+    for (const json& row : ob["optimizers"]) {
+        ASSERT_EQ(row["held_out_by_epsilon"].size(), 4u);
+        EXPECT_EQ(row["held_out_by_epsilon"][3]["level"], "inlet");
+        EXPECT_EQ(row["held_out_by_epsilon"][3]["mean_t"]["n"], 4) << row["held_out_by_epsilon"][3];
+    }
     EXPECT_EQ(ob["reference"], "local-search");
     EXPECT_TRUE(ob["targets_derived"].get<bool>());
     EXPECT_EQ(ob["ranking"].size(), 2u);
@@ -259,6 +288,33 @@ TEST_F(CompareCli, TinyComparisonWritesConsistentOutputs) {
             EXPECT_LE(std::stod(row[3]), 1.0);
         }
     EXPECT_NE(slurp(path("c/summary.md")).find("| random |"), std::string::npos);
+}
+
+TEST_F(CompareCli, InletLevelCanBeSwitchedOff) {
+    write("no_inlet.json", R"({"optimizers": [{"name": "random-search"}], "objectives": [{"kind": "single"}],
+        "instances": {"count": 1}, "seeds": 2, "budget": {"evaluations": 3},
+        "held_out": {"starts": 3, "epsilons": [1e-3], "inlet": false}})");
+    ASSERT_EQ(run("compare --quiet --config " + path("no_inlet.json") + " --out " + path("n")).code, 0)
+        << slurp(path("stderr"));
+    const auto runs = csv_rows(slurp(path("n/runs.csv")));
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_EQ(std::find(runs[0].begin(), runs[0].end(), "heldout_mean_inlet"), runs[0].end());
+    EXPECT_NE(std::find(runs[0].begin(), runs[0].end(), "heldout_mean_0.001"), runs[0].end());
+    EXPECT_EQ(runs[1].size(), runs[0].size());
+    EXPECT_EQ(summary("n")["objectives"][0]["optimizers"][0]["held_out_by_epsilon"].size(), 1u);
+    // The switch is part of the config: the same folder with the inlet level on is another
+    // comparison.
+    write("inlet.json", R"({"optimizers": [{"name": "random-search"}], "objectives": [{"kind": "single"}],
+        "instances": {"count": 1}, "seeds": 2, "budget": {"evaluations": 3},
+        "held_out": {"starts": 3, "epsilons": [1e-3]}})");
+    expect_one_line_error(run("compare --config " + path("inlet.json") + " --out " + path("n")), "another config");
+    // The headline stays the epsilon level.
+    ASSERT_EQ(run("compare --quiet --config " + path("inlet.json") + " --out " + path("i")).code, 0);
+    const auto with = csv_rows(slurp(path("i/runs.csv")));
+    const std::size_t held = static_cast<std::size_t>(std::find(runs[0].begin(), runs[0].end(), "heldout") - runs[0].begin());
+    ASSERT_LT(held, runs[0].size());
+    ASSERT_EQ(with.size(), runs.size());
+    for (std::size_t i = 1; i < with.size(); ++i) EXPECT_EQ(with[i][held], runs[i][held]);  // same runs, same headline
 }
 
 TEST_F(CompareCli, OneAndTwoThreadsGiveIdenticalOutputs) {
@@ -376,6 +432,7 @@ TEST_F(CompareCli, BadConfigsExitTwoNamingTheField) {
     bad("headline.json", R"({"held_out": {"headline_epsilon": 0.01}})",
         "held_out.headline_epsilon: must be one of");
     bad("held_out.json", R"({"held_out": {"starts": 0}})", "held_out.starts");
+    bad("inlet.json", R"({"held_out": {"inlet": 1}})", "held_out.inlet: must be true or false");
     bad("reference.json", R"({"reference": "nobody"})", "reference: must be the label");
     bad("schema.json", R"({"schema": "droptort.sweep/1"})", "schema");
     expect_one_line_error(run("compare --out " + path("y")), "--config");

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/input_error.hpp"
+#include "core/simulation.hpp"
 #include "core/union_area.hpp"
 #include "objectives/robustness.hpp"
 #include "objectives/subspace_objective.hpp"
@@ -193,12 +194,93 @@ TEST(Objective, RobustOffsetsAreCommonRandomNumbers) {
 
 TEST(Robustness, HeldOutReportHasEveryLevel) {
     const auto levels = held_out_robustness(test::random_medium(0.8, 1), SimParams{}, RobustnessSettings{10, {1e-9, 1e-3}}, 1);
-    ASSERT_EQ(levels.size(), 2u);
+    ASSERT_EQ(levels.size(), 3u);  // two epsilons, then the inlet level
     for (const auto& l : levels) {
         EXPECT_EQ(l.starts, 10);
         EXPECT_GE(l.mean_exited, 1.0);
         EXPECT_LE(l.min, l.median);
     }
+    EXPECT_FALSE(levels[0].inlet);
+    EXPECT_EQ(levels[1].epsilon, 1e-3);
+    EXPECT_TRUE(levels[2].inlet);
+}
+
+TEST(Robustness, InletStartsAreStratifiedAcrossTheWidthAndLeaveTheEpsilonLevelsAlone) {
+    Medium m = test::random_medium(0.8, 1);
+    m.domain.width = 2.0;
+    RobustnessSettings s{40, {1e-6, 1e-3}};
+    const auto with = held_out_starts(m, s, 7);
+    s.inlet = false;
+    const auto without = held_out_starts(m, s, 7);
+    ASSERT_EQ(with.size(), 3u);
+    ASSERT_EQ(without.size(), 2u);
+    EXPECT_EQ(with[0], without[0]);  // the epsilon levels do not depend on the switch
+    EXPECT_EQ(with[1], without[1]);
+    for (double x : with[1]) EXPECT_LE(std::abs(x - 1.0), 1e-3);
+    ASSERT_EQ(with[2].size(), 40u);
+    for (std::size_t k = 0; k < 40; ++k) {  // one start in each strip of width W / N
+        EXPECT_GE(with[2][k], k * 0.05) << k;
+        EXPECT_LT(with[2][k], (k + 1) * 0.05) << k;
+    }
+    EXPECT_NE(held_out_starts(m, RobustnessSettings{40}, 8)[3], held_out_starts(m, RobustnessSettings{40}, 7)[3]);
+    // The report's inlet level is T over exactly these starts.
+    s.inlet = true;
+    const auto levels = held_out_robustness(m, SimParams{}, RobustnessSettings{6, {1e-3}}, 7);
+    const auto xs = held_out_starts(m, RobustnessSettings{6, {1e-3}}, 7)[1];
+    const auto drops = simulate_droplets(m, SimParams{}, xs);
+    double sum = 0.0;
+    int stuck = 0;
+    for (const auto& d : drops) {
+        if (d.status == Status::exited) sum += d.tortuosity;
+        if (d.status == Status::stuck) ++stuck;
+    }
+    EXPECT_EQ(levels[1].mean, sum / 6);
+    EXPECT_EQ(levels[1].stuck_fraction, stuck / 6.0);
+}
+
+TEST(Robustness, JsonRoundTripIsStrictAndReadsOldFiles) {
+    const auto levels = held_out_robustness(test::random_medium(0.8, 1), SimParams{}, RobustnessSettings{5, {1e-3}}, 1);
+    const nlohmann::json j = robustness_to_json(levels);
+    EXPECT_EQ(j[0]["level"], "epsilon");
+    EXPECT_EQ(j[1]["level"], "inlet");
+    EXPECT_TRUE(j[1]["epsilon"].is_null());
+    const auto back = robustness_from_json(nlohmann::json::parse(j.dump()), "r");
+    ASSERT_EQ(back.size(), 2u);
+    for (std::size_t l = 0; l < 2; ++l) {
+        EXPECT_EQ(back[l].inlet, levels[l].inlet);
+        EXPECT_EQ(back[l].epsilon, levels[l].epsilon);
+        EXPECT_EQ(back[l].mean, levels[l].mean);
+        EXPECT_EQ(back[l].median, levels[l].median);
+        EXPECT_EQ(back[l].stuck_fraction, levels[l].stuck_fraction);
+    }
+    // Files written before the inlet level: no "level" key, an epsilon level.
+    const auto old = robustness_from_json(nlohmann::json::parse(
+        R"([{"epsilon": 1e-9, "starts": 8, "mean": 1.5, "mean_exited": 1.5, "median": 1.4, "min": 1.2,
+             "stuck_fraction": 0, "failed": 0}])"), "r");
+    ASSERT_EQ(old.size(), 1u);
+    EXPECT_FALSE(old[0].inlet);
+    EXPECT_EQ(old[0].epsilon, 1e-9);
+    auto error_of = [](const char* text) {
+        try {
+            robustness_from_json(nlohmann::json::parse(text), "r");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(error_of(R"([{"level": "middle", "epsilon": 0.1}])").rfind("r.level: must be", 0), 0u);
+    EXPECT_EQ(error_of(R"([{"level": "inlet", "epsilon": 0.1}])").rfind("r.epsilon: must be null", 0), 0u);
+    EXPECT_EQ(error_of(R"([{"level": "epsilon", "epsilon": null}])").rfind("r.epsilon: must be a number", 0), 0u);
+    EXPECT_EQ(error_of(R"([{"level": "inlet", "epsilon": null, "width": 1}])").rfind("r.width: unknown key", 0), 0u)
+        << error_of(R"([{"level": "inlet", "epsilon": null, "width": 1}])");
+}
+
+TEST(Robustness, SettingsNeedALevel) {
+    RobustnessSettings s{5, {}, false};
+    EXPECT_THROW(s.validate(), InputError);
+    s.inlet = true;
+    EXPECT_NO_THROW(s.validate());
+    EXPECT_EQ(held_out_starts(test::random_medium(0.8, 1), s, 1).size(), 1u);
 }
 
 TEST(Subspace, OnlyTheChosenGrainsMove) {

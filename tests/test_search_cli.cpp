@@ -54,8 +54,13 @@ TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
     EXPECT_TRUE(fs::exists(path("a/best.png")));
     const json b = best("a");
     EXPECT_EQ(b["schema"], "droptort.best/1");
-    EXPECT_EQ(b["robustness"].size(), 3u);
+    ASSERT_EQ(b["robustness"].size(), 4u);  // eps 1e-9, 1e-6, 1e-3 and the inlet level
+    EXPECT_EQ(b["robustness"][2]["epsilon"].get<double>(), 1e-3);
+    EXPECT_EQ(b["robustness"][3]["level"], "inlet");
+    EXPECT_TRUE(b["robustness"][3]["epsilon"].is_null());
+    EXPECT_EQ(b["robustness"][3]["starts"].get<int>(), 50);
     EXPECT_EQ(b["evaluations"].get<long>(), 30);
+    EXPECT_TRUE(fs::exists(path("a/accepted.png")));
 }
 
 TEST_F(SearchCli, BestJsonReplaysBitForBit) {
@@ -77,6 +82,75 @@ TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
     EXPECT_GT(best("t")["evaluations"].get<long>(), 1);
 }
 
+TEST_F(SearchCli, TimeAloneIsAWallTimeBudgetWithoutAnEvaluationLimit) {
+    // --time alone: no evaluation budget (not the default 2000), so the time stops it.
+    const CliRun r = run(search("t", "--objective single --time 1"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(best("t")["stop_reason"], "time");
+    const json saved = json::parse(slurp(path("t/config.json")));
+    EXPECT_EQ(saved["budget"]["evaluations"].get<long>(), 1000000000L);
+    EXPECT_EQ(saved["budget"]["seconds"].get<double>(), 1.0);
+    // The same from a config's budget.seconds.
+    write("time.json", R"({"budget": {"seconds": 1}, "objective": {"kind": "single"}})");
+    ASSERT_EQ(run(search("tc", "--config " + path("time.json"))).code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(json::parse(slurp(path("tc/config.json")))["budget"]["evaluations"].get<long>(), 1000000000L);
+    // Both given: whichever comes first (here the evaluations), from flags or a config.
+    ASSERT_EQ(run(search("both", "--objective single --evaluations 4 --time 1000")).code, 0);
+    EXPECT_EQ(best("both")["stop_reason"], "evaluations");
+    EXPECT_EQ(best("both")["evaluations"].get<long>(), 4);
+    write("both.json", R"({"budget": {"seconds": 1000, "evaluations": 3}, "objective": {"kind": "single"}})");
+    ASSERT_EQ(run(search("bothc", "--config " + path("both.json"))).code, 0);
+    EXPECT_EQ(best("bothc")["evaluations"].get<long>(), 3);
+    write("evals.json", R"({"budget": {"evaluations": 3}, "objective": {"kind": "single"}})");
+    ASSERT_EQ(run(search("mixed", "--config " + path("evals.json") + " --time 1000")).code, 0);
+    EXPECT_EQ(best("mixed")["evaluations"].get<long>(), 3);
+    // Without a time budget the default stays 2000.
+    EXPECT_EQ(json::parse(slurp(path("both/config.json")))["budget"]["evaluations"].get<long>(), 4);
+}
+
+TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
+    write("few.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 2}})");
+    const std::string opts = "--objective single --seed 5 --optimizer local-search --config " + path("few.json");
+    ASSERT_EQ(run(search("full", opts + " --evaluations 30")).code, 0) << slurp(path("stderr"));
+    ASSERT_EQ(run(search("part", opts + " --evaluations 12")).code, 0);
+    // The command that started it, with --resume and a larger budget; the medium by another
+    // file name but the same content.
+    fs::copy_file(path("m.json"), path("same.json"));
+    const CliRun r = run("search --quiet --medium " + path("same.json") + " --out " + path("part") + " " + opts +
+                         " --resume --evaluations 30");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(best("part")["evaluations"].get<long>(), 30);
+    EXPECT_EQ(best("part")["value"], best("full")["value"]);
+    EXPECT_EQ(trace("part"), trace("full"));
+    EXPECT_EQ(best("part")["seed"].get<long>(), 5);
+    // A different value is refused, naming the flag and both values.
+    const std::string resume = " --out " + path("part") + " --resume";
+    expect_one_line_error(run("search --seed 6" + resume), "--seed: differs from the saved search (saved 5, given 6)");
+    expect_one_line_error(run("search --objective robust" + resume),
+                          "--objective: differs from the saved search (saved \"single\", given \"robust\")");
+    expect_one_line_error(run("search --optimizer random-search" + resume), "--optimizer: differs");
+    expect_one_line_error(run("search --starts 3" + resume), "--starts: differs from the saved search (saved 8, given 3)");
+    expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: differs from the saved search (saved 0.001, given 0.01)");
+    ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("other.json")).code, 0);
+    expect_one_line_error(run("search --medium " + path("other.json") + resume), "--medium: gives another medium");
+    write("batch3.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 3}, "objective": {"kind": "single"},
+                             "seed": 5})");
+    write("kind.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 2}, "objective": {"kind": "robust"}})");
+    expect_one_line_error(run("search --medium " + path("m.json") + " --config " + path("batch3.json") + resume),
+                          "--config: differs from the saved search at optimizer_settings.batch (saved 2, given 3)");
+    // A config is compared as it resolves with the flags given: the original command's flags
+    // are repeated too.
+    expect_one_line_error(run("search --config " + path("kind.json") + " --medium " + path("m.json") + resume),
+                          "--config: differs from the saved search at objective.kind (saved \"single\", given \"robust\")");
+    expect_one_line_error(run("search --config " + path("few.json") + resume), "--config: gives another medium");
+    expect_one_line_error(run("search --config " + path("few.json") + " --medium " + path("m.json") + resume),
+                          "--config: differs from the saved search at objective.kind");
+    ASSERT_EQ(run("search --quiet --medium " + path("m.json") + " " + opts + resume).code, 0) << slurp(path("stderr"));
+    // Equal values pass, budget flags extend (the search is complete at 30: nothing to add).
+    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001" + resume).code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(best("part")["value"], best("full")["value"]);
+}
+
 TEST_F(SearchCli, CtrlCInTheRobustSearchExitsPromptlyWithAValidBest) {
     // Interrupted once 20 evaluations are checkpointed, with 8-start batches in flight.
     const std::string ckpt = path("i/checkpoint.jsonl");
@@ -90,7 +164,7 @@ TEST_F(SearchCli, CtrlCInTheRobustSearchExitsPromptlyWithAValidBest) {
     EXPECT_EQ(b["stop_reason"], "interrupted");
     EXPECT_GE(b["evaluations"].get<long>(), 20);
     EXPECT_TRUE(b["value"].is_number());
-    EXPECT_EQ(b["robustness"].size(), 3u);
+    EXPECT_EQ(b["robustness"].size(), 4u);
     EXPECT_EQ(trace("i").size(), static_cast<std::size_t>(b["evaluations"].get<long>()) + 1);
     for (const auto& e : fs::directory_iterator(path("i")))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
