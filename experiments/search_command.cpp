@@ -202,8 +202,8 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--config", f->config, "Search config JSON (droptort.search/1); flags override it");
     cmd->add_option("--medium", f->medium, "Starting medium JSON (default: the embedded medium, phi 0.7, r 0.05, seed 1)");
     cmd->add_option("--optimizer", f->optimizer, "Optimizer name (droptort optimizers); default local-search");
-    cmd->add_option("--evaluations", f->evaluations, "Evaluation budget")->check(CLI::Range(1L, 1000000000L));
-    cmd->add_option("--time", f->seconds, "Wall-time budget in seconds (0: none)")->check(CLI::Range(0.0, 1e7));
+    cmd->add_option("--evaluations", f->evaluations, "Evaluation budget (default 2000; none with a time budget alone)")->check(CLI::Range(1L, 1000000000L));
+    cmd->add_option("--time", f->seconds, "Wall-time budget in seconds (0: none); with --evaluations whichever comes first")->check(CLI::Range(0.0, 1e7));
     cmd->add_option("--objective", f->objective, "single (the paper's, one start) or robust (default)");
     cmd->add_option("--starts", f->starts, "Robust objective: droplet starts K")->check(CLI::Range(1, 4096));
     cmd->add_option("--jitter", f->jitter, "Robust objective: start jitter epsilon")->check(CLI::Range(0.0, 0.5));
@@ -211,7 +211,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         f->seed_given = true;
     });
     cmd->add_option("--out", f->out, "Output folder")->capture_default_str();
-    cmd->add_flag("--resume", f->resume, "Continue the search saved in --out");
+    cmd->add_flag("--resume", f->resume, "Continue the search saved in --out (its own flags may be repeated with the saved values)");
     return [f, &global]() {
         const fs::path out(f->out);
         SearchConfig c = resolve_config(*f, out);
