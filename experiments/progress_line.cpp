@@ -7,7 +7,9 @@ namespace droptort {
 ProgressLine::ProgressLine(std::FILE* out, bool terminal, double interval_seconds)
     : out_(out), terminal_(terminal), interval_(interval_seconds) {}
 
-ProgressLine ProgressLine::for_stderr() { return ProgressLine(stderr, ::isatty(STDERR_FILENO) == 1); }
+ProgressLine ProgressLine::for_stderr() {
+    return ProgressLine(stderr, ::isatty(STDERR_FILENO) == 1);
+}
 
 void ProgressLine::update(const std::string& text, double t) {
     last_ = text;

@@ -9,7 +9,7 @@
 namespace droptort {
 
 class ProgressLine {
-public:
+  public:
     // Not thread-safe: one caller at a time (or under the caller's lock).
     ProgressLine(std::FILE* out, bool terminal, double interval_seconds = 10.0);
     // For stderr, in the mode isatty() says.
@@ -20,7 +20,7 @@ public:
     // Ends the display: the last status is on screen (or in the file) as a whole line.
     void finish();
 
-private:
+  private:
     std::FILE* out_;
     bool terminal_;
     double interval_;
