@@ -104,33 +104,35 @@ void path_guided_variation(std::vector<double>& x, const SearchSpace& space, con
     }
 }
 
-void PathGuidedSearch::run(Evaluator& ev, std::uint64_t seed) {
+void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream0, std::vector<double> current,
+                         Evaluation cur, const PathGuidedSettings& s) {
     const SearchSpace& space = ev.space();
     const Objective& objective = ev.objective();
     double height = 0.0;
     const std::vector<GrainCoords> grains = grain_coords(space, height);
-    std::vector<double> current = space.start;
-    const auto first = ev.evaluate_start();
-    if (!first) return;
-    Evaluation cur = *first;
-    // The droplets' paths in the current layout: probed again after every acceptance.
-    auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : objective.probe_paths(current, s_.path_every);
+    auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : objective.probe_paths(current, s.path_every);
     for (long it = 1; !ev.stopped(); ++it) {
-        std::vector<std::vector<double>> batch(static_cast<std::size_t>(s_.batch), current);
-        for (int k = 0; k < s_.batch; ++k) {
+        std::vector<std::vector<double>> batch(static_cast<std::size_t>(s.batch), current);
+        for (int k = 0; k < s.batch; ++k) {
             // Stream per (iteration, candidate): the same candidates whatever the threads.
-            RandomStream rng(seed, 1 + static_cast<std::uint64_t>(it) * static_cast<std::uint64_t>(s_.batch) + k);
+            RandomStream rng(seed, stream0 + static_cast<std::uint64_t>(it) * static_cast<std::uint64_t>(s.batch) + k);
             path_guided_variation(batch[static_cast<std::size_t>(k)], space, grains, height, paths, cur.touched_grains,
-                                  s_, rng);
+                                  s, rng);
         }
         const auto results = ev.evaluate(batch);
         const int pick = best_improvement(results, cur);
         if (pick >= 0) {
             current = batch[static_cast<std::size_t>(pick)];
             cur = *results[static_cast<std::size_t>(pick)];
-            if (!grains.empty() && !ev.stopped()) paths = objective.probe_paths(current, s_.path_every);
+            if (!grains.empty() && !ev.stopped()) paths = objective.probe_paths(current, s.path_every);
         }
     }
+}
+
+void PathGuidedSearch::run(Evaluator& ev, std::uint64_t seed) {
+    const auto first = ev.evaluate_start();
+    if (!first) return;
+    path_guided_descent(ev, seed, 1, ev.space().start, *first, s_);
 }
 
 }  // namespace droptort

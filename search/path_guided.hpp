@@ -53,6 +53,12 @@ void path_guided_variation(std::vector<double>& x, const SearchSpace& space, con
                            double height, const std::vector<std::vector<PathPoint>>& paths,
                            const std::vector<int>& touched_grains, const PathGuidedSettings& s, RandomStream& rng);
 
+// The search itself from layout x (evaluated as e) until the evaluator stops: K candidates per
+// iteration, the best improving one accepted, the paths probed again after each acceptance.
+// Iteration it's candidate k draws from stream (seed, stream0 + it * K + k).
+void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream0, std::vector<double> x, Evaluation e,
+                         const PathGuidedSettings& s);
+
 // One path-guided relocation of grain g (coordinates cx, cy of 'x'): its centre goes just under
 // a point of the paths, ahead of the motion there. u1 .. u4 are uniform in [0, 1): which point,
 // which side (when the motion is vertical), how far ahead. The layout's other coordinates are

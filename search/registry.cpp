@@ -1,5 +1,6 @@
 // The optimizer registry: every name droptort accepts, with its settings parsed strictly.
 #include "core/input_error.hpp"
+#include "search/beam_search.hpp"
 #include "core/json_object.hpp"
 #include "search/local_search.hpp"
 #include "search/map_elites.hpp"
@@ -16,6 +17,7 @@ std::vector<OptimizerInfo> optimizer_list() {
         {"local-search", "the paper's local search: perturb all grains, every 10th step one touched grain; accept increases (batch K in parallel)"},
         {"random-search", "baseline: random layouts of the same grains"},
         {"path-guided", "local search whose moves put untouched grains under the droplets' recorded paths (batch K in parallel)"},
+        {"beam", "constructive beam search: grows the layout top-down, grain by grain under the droplets' paths, then polishes it path-guided"},
         {"map-elites", "MAP-Elites archive over (grains touched, porosity) with path-guided variation; exports the archive"},
     };
     for (const NloptAlgorithmInfo& a : nlopt_algorithms()) v.push_back({"nlopt:" + a.name, "NLopt " + a.description});
@@ -71,6 +73,26 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
         check_range(s.batch >= 1 && s.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
         read_path_guided_moves(o, s);
         opt = std::make_unique<PathGuidedSearch>(s);
+    } else if (name == "beam") {
+        BeamSettings s;
+        o.get("beam", s.beam);
+        o.get("children", s.children);
+        o.get("window", s.window);
+        o.get("above", s.above);
+        o.get("constructions", s.constructions);
+        o.get("overlap", s.overlap);
+        o.get("tries", s.tries);
+        check_range(s.overlap >= 0.0 && s.overlap <= 2.0, o.path_of("overlap"), "in [0, 2]");
+        check_range(s.tries >= 1 && s.tries <= 1000, o.path_of("tries"), "an integer in [1, 1000]");
+        o.get("batch", s.polish.batch);
+        check_range(s.beam >= 1 && s.beam <= 1024, o.path_of("beam"), "an integer in [1, 1024]");
+        check_range(s.children >= 1 && s.children <= 1024, o.path_of("children"), "an integer in [1, 1024]");
+        check_range(s.window > 0.0 && s.window <= 10.0, o.path_of("window"), "in (0, 10]");
+        check_range(s.above >= 0.0 && s.above <= 10.0, o.path_of("above"), "in [0, 10]");
+        check_range(s.constructions >= 0 && s.constructions <= 1000, o.path_of("constructions"), "an integer in [0, 1000]");
+        check_range(s.polish.batch >= 1 && s.polish.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        read_path_guided_moves(o, s.polish);
+        opt = std::make_unique<BeamSearch>(s);
     } else if (name == "map-elites") {
         MapElitesSettings s;
         s.moves.step = 0.01;
