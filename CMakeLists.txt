@@ -12,6 +12,24 @@ option(DROPTORT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DROPTORT_BUILD_BENCH "Build droptort_bench (Google Benchmark)" ON)
 option(DROPTORT_FUZZ "Build the libFuzzer targets of fuzz/ (clang; instruments the whole library)" OFF)
 
+# The Python module (python/): ON when pybind11 and Python's headers are found, never with the
+# sanitizers (ASan's runtime and a Python interpreter do not mix).
+set(_droptort_python_default OFF)
+if(NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(_droptort_python_default ON)
+    endif()
+  endif()
+endif()
+option(DROPTORT_BUILD_PYTHON "Build the Python module droptort (pybind11)" ${_droptort_python_default})
+if(DROPTORT_BUILD_PYTHON)
+  # The static libraries are linked into a shared module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Results must not depend on the instruction set or the optimiser's choices:
 # FMA contraction changes the bits of every force evaluation, so it is off in every build.
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
@@ -46,6 +64,9 @@ add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(search)
 add_subdirectory(experiments)
+if(DROPTORT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DROPTORT_BUILD_TESTS)
   enable_testing()
