@@ -1,5 +1,5 @@
 add_library(droptort_experiments STATIC
-  best_file.cpp cli.cpp compare.cpp compare_command.cpp compare_config.cpp ctrl_c.cpp file_io.cpp fits.cpp generate_command.cpp medium_options.cpp render.cpp
+  best_file.cpp cli.cpp compare.cpp compare_command.cpp compare_config.cpp ctrl_c.cpp ioh_output.cpp file_io.cpp fits.cpp generate_command.cpp medium_options.cpp render.cpp
   search_command.cpp search_config.cpp simulate_command.cpp statistics.cpp sweep.cpp sweep_command.cpp sweep_config.cpp
   version.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -21,6 +21,7 @@
 #include "experiments/compare_config.hpp"
 #include "experiments/ctrl_c.hpp"
 #include "experiments/file_io.hpp"
+#include "experiments/ioh_output.hpp"
 
 namespace droptort {
 
@@ -184,6 +185,7 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         write_file(out / "ecdf.csv", o.ecdf_csv);
         write_file(out / "summary.md", o.markdown);
         write_file(out / "summary.json", o.summary.dump(1) + "\n");
+        for (const IohFile& f : ioh_files(c, results)) write_file(out / "ioh" / f.path, f.text);  // IOHanalyzer
         if (!global.quiet) {
             for (const auto& ob : o.summary["objectives"]) {
                 std::printf("objective %s (held-out mean T at eps %g, median over runs):\n",

@@ -6,7 +6,14 @@ if(NOT Python3_FOUND)
 endif()
 find_package(pybind11 CONFIG REQUIRED)
 
-set(DROPTORT_PYTHON_SITE "${Python3_SITEARCH}" CACHE PATH
+# The interpreter's own site folder for installed packages (Debian: /usr/local/lib/python3.X/
+# dist-packages, not the package manager's /usr/lib/python3/dist-packages; a venv: its own).
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE _droptort_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT _droptort_site)
+  set(_droptort_site "${Python3_SITEARCH}")
+endif()
+set(DROPTORT_PYTHON_SITE "${_droptort_site}" CACHE PATH
     "Where `cmake --install --component python` puts the droptort package")
 set(package_dir "${CMAKE_BINARY_DIR}/python/droptort")
 

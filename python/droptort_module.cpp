@@ -107,12 +107,15 @@ py::dict simulate(const std::string& medium_json, py::array_t<double, py::array:
     std::vector<DropletResult> res;
     res.reserve(xs.size());
     const std::size_t n = xs.size(), step = static_cast<std::size_t>(chunk);
+    double kernel_seconds = 0.0;  // inside simulate_droplets: the rest is this binding's overhead
     for (std::size_t begin = 0; begin < n; begin += step) {
         const std::size_t len = std::min(step, n - begin);
         std::vector<DropletResult> part;
         {
             py::gil_scoped_release release;
+            const auto t0 = std::chrono::steady_clock::now();
             part = simulate_droplets(m, p, std::span<const double>(xs.data() + begin, len), opt);
+            kernel_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         for (DropletResult& r : part) res.push_back(std::move(r));
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: KeyboardInterrupt
@@ -149,6 +152,7 @@ py::dict simulate(const std::string& medium_json, py::array_t<double, py::array:
     d["touched_offsets"] = to_array(offsets);
     d["reason"] = reasons;
     d["porosity"] = m.porosity;
+    d["kernel_seconds"] = kernel_seconds;
     if (record_path) {
         py::list paths, rings;
         for (const DropletResult& r : res) {

@@ -109,8 +109,12 @@ class Medium:
     @classmethod
     def from_json(cls, text_or_doc) -> "Medium":
         """A medium from droptort.medium/1 JSON text or an already parsed dict."""
-        doc = json.loads(text_or_doc) if isinstance(text_or_doc, (str, bytes)) else text_or_doc
-        return cls._from_doc(doc)
+        if isinstance(text_or_doc, (str, bytes)):
+            try:
+                text_or_doc = json.loads(text_or_doc)
+            except ValueError as e:
+                raise _input_error("medium", f"is not valid JSON: {e}") from None
+        return cls._from_doc(text_or_doc)
 
     def to_json(self, indent: Optional[int] = None) -> str:
         """droptort.medium/1 text (doubles written so they read back exactly)."""
@@ -211,6 +215,7 @@ class SimResult:
     porosity: float
     paths: Optional[list] = None  # per droplet: (n, 3) array of t, x, y (x unwrapped); record_path only
     rings: Optional[list] = None  # per droplet: (np, 2) final ring; record_path only
+    kernel_seconds: float = 0.0   # wall time inside the C++ simulate_droplets (the rest is overhead)
 
     def __len__(self) -> int:
         return self.x0.size
@@ -286,7 +291,8 @@ def simulate(medium: Medium, x0=None, params=None, *, record_path: bool = False,
     return SimResult(x0=d["x0"], tortuosity=d["tortuosity"], status=STATUS_NAMES[d["status_code"]],
                      status_code=d["status_code"], steps=d["steps"], sim_time=d["sim_time"],
                      path_length=d["path_length"], pressure_clamps=d["pressure_clamps"], touched=touched,
-                     reason=d["reason"], porosity=d["porosity"], paths=d.get("paths"), rings=d.get("rings"))
+                     reason=d["reason"], porosity=d["porosity"], paths=d.get("paths"), rings=d.get("rings"),
+                     kernel_seconds=d["kernel_seconds"])
 
 
 def _threads(threads: Optional[int]) -> int:
@@ -311,9 +317,14 @@ _FLAG_FIELDS = {
 }
 
 
-def _renamed(e: InputError) -> InputError:
+def _renamed(e: InputError, files: Optional[dict] = None) -> InputError:
     msg = str(e)
     name = getattr(e, "field", "") or ""
+    # Fields inside the temporary files this module wrote are named after the argument.
+    for path, kw in (files or {}).items():
+        if name == path or name.startswith(path + "."):
+            problem = getattr(e, "problem", "") or msg
+            return _input_error(kw + name[len(path):], problem)
     for flag, kw in _FLAG_FIELDS.items():
         if name == flag:
             return _input_error(kw, getattr(e, "problem", "") or msg)
@@ -468,6 +479,7 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
     work = tempfile.mkdtemp(prefix="droptort_search_")
     keep = out is not None
     out_dir = str(out) if keep else os.path.join(work, "out")
+    files = {}  # temporary file -> the argument it holds
     try:
         if medium is not None:
             if not isinstance(medium, Medium):
@@ -475,6 +487,7 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
             mpath = os.path.join(work, "medium.json")
             medium.save(mpath)
             args += ["--medium", mpath]
+            files[mpath] = "medium"
         if config is not None:
             if isinstance(config, dict):
                 cpath = os.path.join(work, "config.json")
@@ -483,6 +496,7 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
             else:
                 cpath = str(config)
             args += ["--config", cpath]
+            files[cpath] = "config"
         for flag, value in (("--optimizer", optimizer), ("--objective", objective), ("--evaluations", evaluations),
                             ("--time", seconds), ("--seed", seed), ("--starts", starts), ("--jitter", jitter)):
             if value is not None:
@@ -495,7 +509,7 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
         try:
             code, interrupted = _core.run_cli(args, watcher if (callback or progress) else None, 0.2)
         except InputError as e:
-            raise _renamed(e) from None
+            raise _renamed(e, files) from None
         except _StopRequested:
             code, interrupted, stopped = 130, False, True
         finally:
@@ -539,7 +553,7 @@ def _experiment(command: str, config, out: Optional[str], threads: Optional[int]
         try:
             code, interrupted = _core.run_cli(args, None, 0.2)
         except InputError as e:
-            raise _renamed(e) from None
+            raise _renamed(e, {cpath: "config"} if isinstance(config, dict) else None) from None
         if interrupted:
             raise KeyboardInterrupt(f"{command} interrupted; finished work kept in {out_dir} (call again to continue)")
         if code != 0:
