@@ -356,12 +356,16 @@ class _CheckpointWatcher:
         self.evaluations = 0
         self.best = -math.inf
         self.total = None
+        self.seconds = 0.0
+        self.wall = 0.0
         self.last_reported = None
 
     def _read_total(self):
         try:
             with open(os.path.join(self.folder, "config.json")) as f:
-                self.total = json.load(f).get("budget", {}).get("evaluations")
+                budget = json.load(f).get("budget", {})
+            self.total = budget.get("evaluations")
+            self.seconds = budget.get("seconds") or 0.0
         except (OSError, ValueError):
             pass
 
@@ -383,6 +387,7 @@ class _CheckpointWatcher:
             if "i" not in rec:
                 continue
             self.evaluations = max(self.evaluations, rec["i"])
+            self.wall = max(self.wall, rec.get("w", 0.0))
             if rec.get("best") is not None:
                 self.best = max(self.best, rec["best"])
         state = (self.evaluations, self.best)
@@ -392,9 +397,12 @@ class _CheckpointWatcher:
         if self.bar_desc is not None:
             if self.bar is None:
                 self.bar = _Bar(self.total or 0, self.bar_desc)
-            self.bar.update_to(self.evaluations, f"best {self.best:.4f}" if self.best > -math.inf else "")
+            extra = f"best {self.best:.4f}" if self.best > -math.inf else ""
+            if self.seconds > 0:
+                extra += f", {self.wall:.0f}/{self.seconds:.0f} s"
+            self.bar.update_to(self.evaluations, extra)
         if self.callback is not None:
-            info = {"evaluations": self.evaluations, "total": self.total,
+            info = {"evaluations": self.evaluations, "total": self.total, "seconds": self.wall,
                     "best": self.best if self.best > -math.inf else None}
             if self.callback(info) is False:
                 raise _StopRequested()
