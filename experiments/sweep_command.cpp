@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include "experiments/render.hpp"
 #include "experiments/sweep.hpp"
 #include "experiments/sweep_config.hpp"
+#include "experiments/ctrl_c.hpp"
 
 namespace droptort {
 
@@ -220,7 +222,10 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         long sims = 0, steps = 0;
         auto last = t0;
         const std::size_t before = outcomes.size();
+        // Ctrl-C: start no new medium, keep the finished ones (a second Ctrl-C quits at once).
+        const std::atomic<bool>& g_interrupted = install_ctrl_c();
         tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+            if (g_interrupted) return;
             const int t = todo[k];
             MediumOutcome m = run_medium(c, t / c.media, t % c.media, eq.area);
             std::lock_guard<std::mutex> lock(mu);
@@ -240,7 +245,14 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
             }
         });
         std::fclose(ck);
+        signal(SIGINT, SIG_DFL);
         if (!global.quiet && !todo.empty()) std::fprintf(stderr, "\n");
+        if (g_interrupted) {
+            if (!global.quiet)
+                std::fprintf(stderr, "sweep: interrupted, %zu/%zu media kept in %s; run the same command again to continue\n",
+                             outcomes.size(), done.size(), ckpt.string().c_str());
+            return 130;
+        }
         const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::sort(outcomes.begin(), outcomes.end(), [](const MediumOutcome& a, const MediumOutcome& b) {
             return std::tie(a.porosity_index, a.medium) < std::tie(b.porosity_index, b.medium);

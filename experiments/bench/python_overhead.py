@@ -46,7 +46,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--droplets", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=7)
-    ap.add_argument("--search-repeats", type=int, default=3)
+    ap.add_argument("--search-repeats", type=int, default=5)
     ap.add_argument("--memory", type=int, default=100_000)
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "release", "experiments", "droptort"))
     ap.add_argument("--memory-child", type=int, default=0, help=argparse.SUPPRESS)
@@ -69,21 +69,28 @@ def main():
           f"{100 * statistics.median(ratios):.3f}% (min {100 * min(ratios):.3f}%, max {100 * max(ratios):.3f}%)")
 
     with tempfile.TemporaryDirectory() as d:
+        # CPU time (user + system) as well as wall: on a shared machine the wall time mostly
+        # measures the other processes.
+        def cpu(who):
+            r = resource.getrusage(who)
+            return r.ru_utime + r.ru_stime
+
         args = ["--objective", "single", "--optimizer", "random-search", "--evaluations", "1000", "--seed", "1"]
         py, cli = [], []
         for k in range(a.search_repeats):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), cpu(resource.RUSAGE_CHILDREN)
             subprocess.run([a.exe, "search", "--quiet", *args, "--out", os.path.join(d, f"c{k}")], check=True)
-            cli.append(time.perf_counter() - t)
-            t = time.perf_counter()
+            cli.append((time.perf_counter() - t, cpu(resource.RUSAGE_CHILDREN) - c))
+            t, c = time.perf_counter(), cpu(resource.RUSAGE_SELF)
             res = droptort.search(optimizer="random-search", objective="single", evaluations=1000, seed=1)
-            py.append(time.perf_counter() - t)
+            py.append((time.perf_counter() - t, cpu(resource.RUSAGE_SELF) - c))
             with open(os.path.join(d, f"c{k}", "best.json")) as f:
-                assert json.load(f)["value"] == res.value
-        pc, cc = statistics.median(py), statistics.median(cli)
-        print(f"search 1000 evaluations (single objective): Python {pc:.3f} s, CLI {cc:.3f} s (medians of "
-              f"{a.search_repeats}); Python - CLI = {100 * (pc - cc) / cc:+.2f}% (runs: py {[round(x, 3) for x in py]}, "
-              f"cli {[round(x, 3) for x in cli]})")
+                assert json.load(f)["value"] == res.value  # the same search
+        for i, what in ((0, "wall"), (1, "CPU")):
+            pm, cm = statistics.median(x[i] for x in py), statistics.median(x[i] for x in cli)
+            print(f"search 1000 evaluations (single objective, random search), {what}: Python {pm:.3f} s, CLI "
+                  f"{cm:.3f} s (medians of {a.search_repeats}), Python - CLI = {100 * (pm - cm) / cm:+.2f}% "
+                  f"(py {[round(x[i], 2) for x in py]}, cli {[round(x[i], 2) for x in cli]})")
 
     if a.memory:
         out = subprocess.run([sys.executable, __file__, "--memory-child", str(a.memory)], capture_output=True,
