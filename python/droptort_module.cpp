@@ -11,8 +11,8 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <exception>
 #include <future>
 #include <memory>
@@ -52,8 +52,9 @@ std::string medium_normalize(const std::string& text) {
     return medium_to_json(medium_from_json(parse_json(text, "medium"), "medium")).dump();
 }
 
-std::string generate(double porosity, int count, double radius, double radius_max, bool non_overlapping,
-                     double gap, double width, double height, bool periodic_x, std::uint64_t seed) {
+std::string generate(double porosity, int count, double radius, double radius_max,
+                     bool non_overlapping, double gap, double width, double height, bool periodic_x,
+                     std::uint64_t seed) {
     MediumSpec s;
     s.overlapping = !non_overlapping;
     if (count >= 0) {
@@ -77,7 +78,9 @@ std::string generate(double porosity, int count, double radius, double radius_ma
     return medium_to_json(m).dump();
 }
 
-std::string default_params() { return params_to_json(SimParams{}).dump(); }
+std::string default_params() {
+    return params_to_json(SimParams{}).dump();
+}
 
 template <class T>
 py::array_t<T> to_array(const std::vector<T>& v) {
@@ -89,7 +92,8 @@ py::array_t<T> to_array(const std::vector<T>& v) {
 // simulate_droplets (the batch kernel without recordings) over x0, in chunks so that Ctrl-C
 // and the progress callback are seen between them; each droplet's result depends only on
 // its own start, so chunking changes no bit.
-py::dict simulate(const std::string& medium_json, py::array_t<double, py::array::c_style | py::array::forcecast> x0,
+py::dict simulate(const std::string& medium_json,
+                  py::array_t<double, py::array::c_style | py::array::forcecast> x0,
                   const std::string& params_json, bool record_path, int threads, long chunk,
                   const py::object& progress) {
     const Medium m = medium_from_json(parse_json(medium_json, "medium"), "medium");
@@ -98,7 +102,8 @@ py::dict simulate(const std::string& medium_json, py::array_t<double, py::array:
     const std::vector<double> xs(x0.data(), x0.data() + x0.size());
     for (double x : xs)
         if (!std::isfinite(x) || x < 0.0 || x > m.domain.width)
-            throw InputError("x0", "every start must be in [0, width] (got " + std::to_string(x) + ")");
+            throw InputError("x0",
+                             "every start must be in [0, width] (got " + std::to_string(x) + ")");
     if (chunk < 1) throw InputError("chunk", "must be >= 1");
     const auto limit = thread_limit(threads);
 
@@ -115,7 +120,8 @@ py::dict simulate(const std::string& medium_json, py::array_t<double, py::array:
             py::gil_scoped_release release;
             const auto t0 = std::chrono::steady_clock::now();
             part = simulate_droplets(m, p, std::span<const double>(xs.data() + begin, len), opt);
-            kernel_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            kernel_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         for (DropletResult& r : part) res.push_back(std::move(r));
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C: KeyboardInterrupt
@@ -184,13 +190,16 @@ py::dict simulate(const std::string& medium_json, py::array_t<double, py::array:
 // asks the command to stop after the work in flight (as the CLI's first Ctrl-C does); the
 // command still writes what it has. Returns (exit code, stopped by Ctrl-C); an exception from
 // poll other than KeyboardInterrupt is re-raised once the command has finished.
-py::tuple run_cli_hosted(const std::vector<std::string>& args, const py::object& poll, double poll_seconds) {
+py::tuple run_cli_hosted(const std::vector<std::string>& args, const py::object& poll,
+                         double poll_seconds) {
     struct sigaction python_sigint {};
     sigaction(SIGINT, nullptr, &python_sigint);
     set_ctrl_c_hosted(true);
-    std::future<int> done = std::async(std::launch::async, [args] { return run_cli(args, CliErrors::raise); });
+    std::future<int> done =
+        std::async(std::launch::async, [args] { return run_cli(args, CliErrors::raise); });
     bool interrupted = false;
-    std::unique_ptr<py::error_already_set> poll_error;  // from poll(), raised after the command returns
+    std::unique_ptr<py::error_already_set>
+        poll_error;  // from poll(), raised after the command returns
     const auto wait = std::chrono::duration<double>(std::max(0.01, poll_seconds));
     for (;;) {
         bool finished;
@@ -252,12 +261,13 @@ PYBIND11_MODULE(_droptort, m) {
     m.def("version", &version_string);
     m.def("default_params", &default_params);
     m.def("medium_normalize", &medium_normalize, py::arg("medium_json"));
-    m.def("generate", &generate, py::arg("porosity"), py::arg("count"), py::arg("radius"), py::arg("radius_max"),
-          py::arg("non_overlapping"), py::arg("gap"), py::arg("width"), py::arg("height"), py::arg("periodic_x"),
-          py::arg("seed"));
+    m.def("generate", &generate, py::arg("porosity"), py::arg("count"), py::arg("radius"),
+          py::arg("radius_max"), py::arg("non_overlapping"), py::arg("gap"), py::arg("width"),
+          py::arg("height"), py::arg("periodic_x"), py::arg("seed"));
     m.def("simulate", &simulate, py::arg("medium_json"), py::arg("x0"), py::arg("params_json"),
           py::arg("record_path"), py::arg("threads"), py::arg("chunk"), py::arg("progress"));
-    m.def("run_cli", &run_cli_hosted, py::arg("args"), py::arg("poll") = py::none(), py::arg("poll_seconds") = 0.2);
+    m.def("run_cli", &run_cli_hosted, py::arg("args"), py::arg("poll") = py::none(),
+          py::arg("poll_seconds") = 0.2);
     m.def("optimizers", [] {
         std::vector<std::pair<std::string, std::string>> v;
         for (const OptimizerInfo& i : optimizer_list()) v.emplace_back(i.name, i.description);
