@@ -114,3 +114,26 @@ def test_bad_arguments(droptort, kwargs, field):
     with pytest.raises(ValueError) as e:
         droptort.search(**kwargs)
     assert e.value.field == field, str(e.value)
+
+
+def test_gil_is_released_while_searching(droptort):
+    import threading
+    import time
+    stamps = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            stamps.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    begin = time.perf_counter()
+    droptort.search(optimizer="random-search", objective="single", evaluations=150, seed=4)
+    end = time.perf_counter()
+    stop.set()
+    t.join()
+    inside = [begin] + [s for s in stamps if begin <= s <= end] + [end]
+    assert end - begin > 0.2
+    assert max(b - a for a, b in zip(inside, inside[1:])) < 0.5 * (end - begin)

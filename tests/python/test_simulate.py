@@ -78,3 +78,29 @@ def test_ctrl_c_raises_keyboard_interrupt(droptort, medium):
                           progress=lambda d, t: (seen.append(d), interrupt(d, t)))
     assert seen == [4]  # stopped after the first chunk
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_gil_is_released_while_simulating(droptort, medium):
+    """Another Python thread keeps running while the C++ kernel simulates: with the GIL held,
+    its timeline would have a gap as long as the kernel's time."""
+    import threading
+    import time
+    stamps = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            stamps.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    begin = time.perf_counter()
+    r = droptort.simulate(medium, np.linspace(0.05, 0.95, 1500), chunk=1500)
+    end = time.perf_counter()
+    stop.set()
+    t.join()
+    inside = [begin] + [s for s in stamps if begin <= s <= end] + [end]
+    largest_gap = max(b - a for a, b in zip(inside, inside[1:]))
+    assert r.kernel_seconds > 0.1
+    assert largest_gap < 0.5 * r.kernel_seconds, (largest_gap, r.kernel_seconds)
