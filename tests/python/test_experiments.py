@@ -14,7 +14,10 @@ TINY = os.path.join(ROOT, "experiments", "configs", "compare-tiny.json")
 @pytest.fixture(scope="module")
 def comparison(droptort, tmp_path_factory):
     out = tmp_path_factory.mktemp("cmp") / "out"
-    return droptort.compare(TINY, out=str(out))
+    infos = []
+    res = droptort.compare(TINY, out=str(out), callback=infos.append)
+    assert infos[-1] == {"done": 16, "total": 16}  # 2 optimizers x 2 objectives x 2 instances x 2 seeds
+    return res
 
 
 def test_compare_equals_cli(comparison, cli):
@@ -57,7 +60,11 @@ def test_ioh_layout_follows_the_format(comparison):
 
 
 def test_sweep(droptort, tmp_path):
-    res = droptort.sweep(os.path.join(ROOT, "experiments", "configs", "fig4-tiny.json"), out=str(tmp_path / "s"))
+    infos = []
+    res = droptort.sweep(os.path.join(ROOT, "experiments", "configs", "fig4-tiny.json"), out=str(tmp_path / "s"),
+                         callback=infos.append)
+    assert infos[-1] == {"done": 9, "total": 9}  # 3 porosities x 3 media
+    assert [i["done"] for i in infos] == sorted(i["done"] for i in infos)
     assert os.path.exists(res.path("fig4/droplets.csv"))
     assert len(res.summary["per_porosity"]) == 3  # fig4-tiny: porosities 0.5, 0.7, 0.9
 
