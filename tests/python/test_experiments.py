@@ -76,22 +76,24 @@ def test_bad_config(droptort, tmp_path):
 
 
 def test_sweep_ctrl_c_keeps_finished_media_and_continues(droptort, tmp_path):
-    """Ctrl-C during sweep: KeyboardInterrupt, the finished media stay in the checkpoint, and
-    the same call again completes the sweep. (The signal is sent 0.3 s in; the sweep takes
-    several seconds.)"""
+    """Ctrl-C during sweep (sent when the first media are reported done): KeyboardInterrupt,
+    the finished media stay in the checkpoint, and the same call again completes the sweep."""
     import signal
-    import threading
-    config = {"schema": "droptort.sweep/1", "porosities": [0.5, 0.7, 0.9], "media": 40, "droplets": 25, "seed": 1,
+    config = {"schema": "droptort.sweep/1", "porosities": [0.5, 0.7, 0.9], "media": 40, "droplets": 20, "seed": 1,
               "averaging_chunk": 5, "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}}
     out = str(tmp_path / "s")
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
+    sent = []
+
+    def callback(info):
+        if not sent and info["done"] >= 1:
+            sent.append(info["done"])
+            os.kill(os.getpid(), signal.SIGINT)
+
     with pytest.raises(KeyboardInterrupt):
-        droptort.sweep(config, out=out)
-    timer.join()
+        droptort.sweep(config, out=out, callback=callback)
     with open(os.path.join(out, "checkpoint.jsonl")) as f:
         kept = sum(1 for line in f if '"droplets"' in line)
-    assert kept < 120
+    assert sent and sent[0] <= kept < 120
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     res = droptort.sweep(config, out=out)
-    assert sum(p["droplets"] for p in res.summary["per_porosity"]) == 120 * 25
+    assert sum(p["droplets"] for p in res.summary["per_porosity"]) == 120 * 20
