@@ -513,13 +513,12 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
             args += ["--threads", str(_threads(threads))]
         args += ["--out", out_dir]
         watcher = _CheckpointWatcher(out_dir, callback, "search" if progress else None)
-        stopped = False
         try:
             code, interrupted = _core.run_cli(args, watcher if (callback or progress) else None, 0.2)
         except InputError as e:
             raise _renamed(e, files) from None
-        except _StopRequested:
-            code, interrupted, stopped = 130, False, True
+        except _StopRequested:  # the callback returned False: stopped like Ctrl-C, but returns
+            code, interrupted = 130, False
         finally:
             watcher.close()
         result = _read_search(out_dir, keep)
@@ -527,7 +526,6 @@ def search(medium: Optional[Medium] = None, *, optimizer: Optional[str] = None, 
             raise SearchInterrupted(result)
         if code not in (0, 130) or result is None:
             raise RuntimeError(f"droptort search failed with exit code {code}")
-        del stopped
         return result
     finally:
         shutil.rmtree(work, ignore_errors=True)
