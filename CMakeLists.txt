@@ -16,6 +16,11 @@ option(DROPTORT_FUZZ "Build the libFuzzer targets of fuzz/ (clang; instruments t
 # sanitizers (ASan's runtime and a Python interpreter do not mix).
 set(_droptort_python_default OFF)
 if(NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ)
+  # Debian's interpreter, the one python3-numpy, python3-pytest and python3-matplotlib belong to,
+  # unless -DPython3_EXECUTABLE=... names another (a venv, say); not whatever python3 is first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   if(Python3_FOUND)
     find_package(pybind11 CONFIG QUIET)

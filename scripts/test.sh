@@ -9,7 +9,7 @@ bash scripts/deps.sh
 status=0
 bash scripts/build.sh release
 ctest --preset release || status=1
-# Python: Debian's interpreter (the module is built for it, see CMakePresets.json).
+# Python: Debian's interpreter (the module is built for it, see CMakeLists.txt).
 PYTHONPATH="$PWD/build/release/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python || status=1
 bash scripts/build.sh debug
 ctest --preset debug || status=1
