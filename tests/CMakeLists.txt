@@ -7,6 +7,10 @@ target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_m
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>")
 add_dependencies(droptort_tests droptort)
 target_sources(droptort_tests PRIVATE test_hostile_inputs.cpp)
+if(DROPTORT_SANITIZE OR DROPTORT_FUZZ)
+  # Tests that measure what a search achieves (dozens of searches) run in the release suite only.
+  target_compile_definitions(droptort_tests PRIVATE DROPTORT_SANITIZED=1)
+endif()
 include(GoogleTest)
 gtest_discover_tests(droptort_tests DISCOVERY_TIMEOUT 60)
 

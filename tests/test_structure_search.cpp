@@ -131,6 +131,9 @@ TEST_F(StructureSearch, PathGuidedMapElitesAndBeamImproveTheHeldOutTOfASmallMedi
     // 1-evaluation search exports the start). Over seeds 1 ... 5 the median held-out T of each
     // method's best must beat it, and at least 3 of the 5 must (the dynamics are chaotic and
     // the held-out report has 10 starts, so single runs may land below).
+#ifdef DROPTORT_SANITIZED
+    GTEST_SKIP() << "15 searches: measured in the release suite (the sanitizer suite covers the same code above)";
+#endif
     const Method start_only = {"start", R"("optimizer": "random-search")"};
     ASSERT_EQ(run(search("start", config(start_only, 1))).code, 0);
     const double bar = held_out(best("start"));
