@@ -90,6 +90,31 @@ TEST_F(StructureSearch, EachMethodSpendsExactlyItsBudgetOnOneOrTwoThreads) {
     }
 }
 
+TEST_F(StructureSearch, EachMethodRunsOnEveryKindOfMedium) {
+    // Non-overlapping polydisperse grains between side walls, and fine grains (r = 0.02).
+    ASSERT_EQ(run("generate --porosity 0.8 --radius 0.03 --radius-max 0.06 --non-overlapping --walls --seed 3 --out " +
+                  path("poly.json")).code, 0);
+    ASSERT_EQ(run("generate --porosity 0.85 --radius 0.02 --seed 4 --out " + path("fine.json")).code, 0);
+    for (const char* medium : {"poly.json", "fine.json"}) {
+        const json start = json::parse(slurp(path(medium)));
+        for (const Method& m : methods()) {
+            SCOPED_TRACE(m.name + " on " + medium);
+            const std::string out = m.name + "-" + medium;
+            const CliRun r = run("search --quiet --medium " + path(medium) + " --config " + config(m, 20) + " --out " + path(out));
+            ASSERT_EQ(r.code, 0) << r.err;
+            const json b = best(out);
+            EXPECT_EQ(b["evaluations"].get<long>(), 20);
+            ASSERT_EQ(b["medium"]["grains"].size(), start["grains"].size());
+            EXPECT_EQ(b["medium"]["domain"], start["domain"]);
+            for (std::size_t i = 0; i < start["grains"].size(); ++i) {
+                EXPECT_EQ(b["medium"]["grains"][i]["r"], start["grains"][i]["r"]);
+                const double x = b["medium"]["grains"][i]["x"].get<double>(), y = b["medium"]["grains"][i]["y"].get<double>();
+                EXPECT_TRUE(x >= 0.0 && x <= 1.0 && y >= 0.0 && y <= 1.0) << i;
+            }
+        }
+    }
+}
+
 TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
     for (const Method& m : methods()) {
         SCOPED_TRACE(m.name);
