@@ -109,7 +109,7 @@ TEST_F(SearchCli, TimeAloneIsAWallTimeBudgetWithoutAnEvaluationLimit) {
 }
 
 TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
-    write("few.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 2}})");
+    write("few.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 2}})");
     const std::string opts = "--objective single --seed 5 --optimizer local-search --config " + path("few.json");
     ASSERT_EQ(run(search("full", opts + " --evaluations 30")).code, 0) << slurp(path("stderr"));
     ASSERT_EQ(run(search("part", opts + " --evaluations 12")).code, 0);
@@ -133,9 +133,10 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
     expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: differs from the saved search (saved 0.001, given 0.01)");
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("other.json")).code, 0);
     expect_one_line_error(run("search --medium " + path("other.json") + resume), "--medium: gives another medium");
-    write("batch3.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 3}, "objective": {"kind": "single"},
-                             "seed": 5})");
-    write("kind.json", R"({"robustness": {"starts": 3}, "optimizer_settings": {"batch": 2}, "objective": {"kind": "robust"}})");
+    write("batch3.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 3},
+                             "objective": {"kind": "single"}, "seed": 5})");
+    write("kind.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 2},
+                           "objective": {"kind": "robust"}})");
     expect_one_line_error(run("search --medium " + path("m.json") + " --config " + path("batch3.json") + resume),
                           "--config: differs from the saved search at optimizer_settings.batch (saved 2, given 3)");
     // A config is compared as it resolves with the flags given: the original command's flags
