@@ -2,10 +2,17 @@
 is already importable, e.g. installed) and the CLI executable the results are compared with."""
 import json
 import os
+import signal
 import subprocess
 import sys
 
 import pytest
+
+# A run started in the background of a non-interactive shell inherits SIGINT ignored, and Python
+# then installs no KeyboardInterrupt handler; the Ctrl-C tests need Python's own, as an
+# interactive session or a notebook has it.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BUILD = os.environ.get("DROPTORT_BUILD_DIR", os.path.join(ROOT, "build", "release"))
