@@ -23,11 +23,14 @@ for medium in default seed2 seed3 walls fine; do
   for method in $methods; do
     for seed in $seeds; do
       dir="$out/$medium/$method/seed-$seed"
-      [ -f "$dir/best.json" ] && continue  # done in an earlier run of this script
+      [ -f "$dir/best.json" ] || [ -f "$dir/FAILED" ] && continue  # done in an earlier run of this script
       rm -rf "$dir"
+      mkdir -p "$(dirname "$dir")"
       echo "search_results: $medium $method seed $seed (${seconds} s)" >&2
       $D search --quiet --threads 2 --config "experiments/configs/search-$method.json" --medium "$out/media/$medium.json" \
-        --time "$seconds" --seed "$seed" --out "$dir"
+        --time "$seconds" --seed "$seed" --out "$dir" 2> "$dir.stderr" ||
+        { cat "$dir.stderr" >&2; mkdir -p "$dir"; mv "$dir.stderr" "$dir/FAILED"; rm -f "$dir/checkpoint.jsonl"; continue; }
+      rm -f "$dir.stderr"
       # The checkpoint (megabytes, only needed to resume) goes; the trace keeps its first and last
       # rows and every row that raised the best so far.
       rm -f "$dir/checkpoint.jsonl"

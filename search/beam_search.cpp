@@ -9,22 +9,16 @@
 namespace droptort {
 
 nlohmann::json BeamSearch::settings() const {
-    return {{"beam", s_.beam},
-            {"children", s_.children},
-            {"window", s_.window},
-            {"above", s_.above},
-            {"constructions", s_.constructions},
-            {"overlap", s_.overlap},
-            {"tries", s_.tries},
-            {"batch", s_.polish.batch},
-            {"relocate", s_.polish.relocate},
-            {"moves", s_.polish.moves},
-            {"touched", s_.polish.touched},
-            {"step", s_.polish.step},
-            {"touched_step", s_.polish.touched_step},
-            {"droplet_radius", s_.polish.droplet_radius},
-            {"ahead", s_.polish.ahead},
-            {"path_every", s_.polish.path_every}};
+    nlohmann::json j = path_guided_moves_to_json(s_.polish);
+    j.update({{"beam", s_.beam},
+              {"children", s_.children},
+              {"window", s_.window},
+              {"above", s_.above},
+              {"constructions", s_.constructions},
+              {"overlap", s_.overlap},
+              {"tries", s_.tries},
+              {"batch", s_.polish.batch}});
+    return j;
 }
 
 namespace {

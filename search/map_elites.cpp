@@ -9,18 +9,9 @@
 namespace droptort {
 
 nlohmann::json MapElites::settings() const {
-    return {{"batch", s_.batch},
-            {"bins", s_.bins},
-            {"touched_max", s_.touched_max},
-            {"porosity_range", s_.porosity_range},
-            {"relocate", s_.moves.relocate},
-            {"moves", s_.moves.moves},
-            {"touched", s_.moves.touched},
-            {"step", s_.moves.step},
-            {"touched_step", s_.moves.touched_step},
-            {"droplet_radius", s_.moves.droplet_radius},
-            {"ahead", s_.moves.ahead},
-            {"path_every", s_.moves.path_every}};
+    nlohmann::json j = path_guided_moves_to_json(s_.moves);
+    j.update({{"batch", s_.batch}, {"bins", s_.bins}, {"touched_max", s_.touched_max}, {"porosity_range", s_.porosity_range}});
+    return j;
 }
 
 nlohmann::json MapElites::archive() const {

@@ -8,16 +8,17 @@
 
 namespace droptort {
 
+nlohmann::json path_guided_moves_to_json(const PathGuidedSettings& s) {
+    return {{"relocate", s.relocate},         {"moves", s.moves},
+            {"touched", s.touched},           {"step", s.step},
+            {"touched_step", s.touched_step}, {"droplet_radius", s.droplet_radius},
+            {"ahead", s.ahead},               {"path_every", s.path_every}};
+}
+
 nlohmann::json PathGuidedSearch::settings() const {
-    return {{"batch", s_.batch},
-            {"relocate", s_.relocate},
-            {"moves", s_.moves},
-            {"touched", s_.touched},
-            {"step", s_.step},
-            {"touched_step", s_.touched_step},
-            {"droplet_radius", s_.droplet_radius},
-            {"ahead", s_.ahead},
-            {"path_every", s_.path_every}};
+    nlohmann::json j = path_guided_moves_to_json(s_);
+    j["batch"] = s_.batch;
+    return j;
 }
 
 bool relocate_under_path(std::vector<double>& x, std::size_t cx, std::size_t cy, double radius,

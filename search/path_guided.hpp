@@ -36,6 +36,9 @@ private:
     PathGuidedSettings s_;
 };
 
+// The move settings as JSON (the settings() of every optimizer that makes these moves).
+nlohmann::json path_guided_moves_to_json(const PathGuidedSettings& s);
+
 // The grains of a search space: each grain's x and y coordinates and radius (none in an
 // encoded space), and the medium's height.
 struct GrainCoords {

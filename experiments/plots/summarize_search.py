@@ -19,7 +19,7 @@ def level(b, name, eps=None):
 
 
 def main(root):
-    rows = []
+    rows, failures = [], []
     for medium in sorted(os.listdir(root)):
         mdir = os.path.join(root, medium)
         if medium == "media" or not os.path.isdir(mdir):
@@ -27,6 +27,9 @@ def main(root):
         for method in sorted(os.listdir(mdir)):
             for run in sorted(os.listdir(os.path.join(mdir, method))):
                 f = os.path.join(mdir, method, run, "best.json")
+                failed = os.path.join(mdir, method, run, "FAILED")
+                if os.path.exists(failed):
+                    failures.append("%s / %s / %s: %s" % (medium, method, run, open(failed).read().strip()))
                 if not os.path.exists(f):
                     continue
                 b = json.load(open(f))
@@ -56,6 +59,9 @@ def main(root):
             medium, method, len(g), statistics.median(h), max(h),
             100 * statistics.median([r["stuck_1e-3"] for r in g]), statistics.median(i), max(i),
             statistics.median([r["value"] for r in g]), statistics.median([r["evaluations"] for r in g])))
+    if failures:
+        lines += ["", "Runs that ended without a feasible layout (exit 1, their trace.csv kept):", ""]
+        lines += ["- " + f for f in failures]
     open(os.path.join(root, "summary.md"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
     try:
