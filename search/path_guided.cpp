@@ -35,7 +35,8 @@ bool relocate_under_path(std::vector<double>& x, std::size_t cx, std::size_t cy,
             if (!(p[i].y >= 0.0 && p[i].y <= height)) continue;
             if (pick-- > 0) continue;
             // The motion at this point; a droplet at rest counts as falling.
-            const PathPoint& a = i + 1 < p.size() ? p[i] : p[i - 1];
+            // (A run of one point, as the beam search's window can cut, has no motion: falling.)
+            const PathPoint& a = i + 1 < p.size() ? p[i] : p[i > 0 ? i - 1 : i];
             const PathPoint& b = i + 1 < p.size() ? p[i + 1] : p[i];
             double vx = b.x - a.x, vy = b.y - a.y;
             const double len = std::hypot(vx, vy);

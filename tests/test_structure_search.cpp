@@ -14,6 +14,7 @@
 #include "core/input_error.hpp"
 #include "core/media_generators.hpp"
 #include "objectives/chain_encoding.hpp"
+#include "search/path_guided.hpp"
 
 namespace droptort {
 namespace {
@@ -223,6 +224,32 @@ TEST_F(StructureSearch, BadSettingsNameTheField) {
     write("x.json", R"({"encoding": {"kind": "chains"}, "restrict": {"distance": 0.1}})");
     expect_one_line_error(run(search("x", path("x.json"))), "encoding: cannot be combined");
     EXPECT_FALSE(fs::exists(path("x/best.json")));
+}
+
+TEST(PathGuided, RelocationGoesUnderThePathAheadOfTheMotion) {
+    PathGuidedSettings s;
+    s.droplet_radius = 0.04;
+    s.ahead = 1.0;
+    std::vector<double> x = {0.0, 0.0, 0.9, 0.9};
+    // Rolling along +x at y = 0.5: the grain goes below the path (u4 = 0: half the reach deep,
+    // u3 = 0.5: half the reach ahead), its other coordinates untouched.
+    const std::vector<std::vector<PathPoint>> rolling = {{{0.0, 0.2, 0.5}, {0.1, 0.3, 0.5}}};
+    ASSERT_TRUE(relocate_under_path(x, 0, 1, 0.05, rolling, 1.0, s, 0.0, 0.0, 0.5, 0.0));
+    EXPECT_NEAR(x[0], 0.2 + 0.5 * 0.09, 1e-12);
+    EXPECT_NEAR(x[1], 0.5 - 0.5 * 0.09, 1e-12);
+    EXPECT_EQ(x[2], 0.9);
+    EXPECT_EQ(x[3], 0.9);
+    // Falling: beside and below, to the side u2 picks.
+    const std::vector<std::vector<PathPoint>> falling = {{{0.0, 0.5, 0.6}, {0.1, 0.5, 0.4}}};
+    ASSERT_TRUE(relocate_under_path(x, 0, 1, 0.05, falling, 1.0, s, 0.0, 0.2, 0.0, 1.0));
+    EXPECT_NEAR(std::abs(x[0] - 0.5), 0.09, 1e-12);
+    EXPECT_NEAR(x[1], 0.6, 1e-12);
+    // A run of one point (no motion to read) counts as falling; no point inside: no move.
+    const std::vector<std::vector<PathPoint>> one = {{{0.0, 0.3, 0.7}}};
+    ASSERT_TRUE(relocate_under_path(x, 0, 1, 0.05, one, 1.0, s, 0.0, 0.9, 1.0, 1.0));
+    EXPECT_NEAR(x[1], 0.7 - 0.09, 1e-12);
+    const std::vector<std::vector<PathPoint>> above = {{{0.0, 0.3, 1.5}, {0.1, 0.3, 1.2}}};
+    EXPECT_FALSE(relocate_under_path(x, 0, 1, 0.05, above, 1.0, s, 0.0, 0.0, 0.0, 0.0));
 }
 
 Medium two_radii_medium(bool periodic) {
