@@ -158,24 +158,27 @@ std::vector<SimdIsa> supported_isas() {
     return v;
 }
 
-TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
-    for (const Scene& sc : scenes()) {
-        const std::vector<DropletResult> ref = scalar_results(sc);
-        for (SimdIsa isa : supported_isas()) {
-            for (int lanes : {8, 16, 32}) {
-                SimOptions o = sc.options;
-                o.simd = isa;
-                o.lanes = lanes;
-                const auto got = simulate_droplets(sc.medium, sc.params, sc.starts, o);
-                ASSERT_EQ(got.size(), ref.size());
-                for (std::size_t i = 0; i < ref.size(); ++i)
-                    expect_identical(got[i], ref[i],
-                                     sc.name + ", " + to_string(isa) + ", " +
-                                         std::to_string(lanes) +
-                                         " lanes, x0 = " + std::to_string(sc.starts[i]));
-            }
+// The batch kernel's results for scene sc, on every instruction set the CPU has and the given
+// lane widths, against the scalar kernel's 'ref'.
+void expect_batch_equals_scalar(const Scene& sc, const std::vector<DropletResult>& ref,
+                                std::initializer_list<int> widths, const std::string& label) {
+    for (SimdIsa isa : supported_isas()) {
+        for (int lanes : widths) {
+            SimOptions o = sc.options;
+            o.simd = isa;
+            o.lanes = lanes;
+            const auto got = simulate_droplets(sc.medium, sc.params, sc.starts, o);
+            ASSERT_EQ(got.size(), ref.size());
+            for (std::size_t i = 0; i < ref.size(); ++i)
+                expect_identical(got[i], ref[i],
+                                 sc.name + label + ", " + to_string(isa) + ", " + std::to_string(lanes) +
+                                     " lanes, x0 = " + std::to_string(sc.starts[i]));
         }
     }
+}
+
+TEST(BatchKernel, EveryResultEqualsTheScalarKernelBitForBit) {
+    for (const Scene& sc : scenes()) expect_batch_equals_scalar(sc, scalar_results(sc), {8, 16, 32}, "");
 }
 
 TEST(BatchKernel, CompactPathsEqualTheScalarKernelBitForBit) {
@@ -191,19 +194,7 @@ TEST(BatchKernel, CompactPathsEqualTheScalarKernelBitForBit) {
             EXPECT_EQ(bits(r.path.back().t), bits(static_cast<double>(r.steps) * sc.params.dt)) << sc.name;
             EXPECT_LE(r.path.size(), static_cast<std::size_t>(r.steps / sc.options.path_every + 2)) << sc.name;
         }
-        for (SimdIsa isa : supported_isas()) {
-            for (int lanes : {8, 32}) {
-                SimOptions o = sc.options;
-                o.simd = isa;
-                o.lanes = lanes;
-                const auto got = simulate_droplets(sc.medium, sc.params, sc.starts, o);
-                ASSERT_EQ(got.size(), ref.size());
-                for (std::size_t i = 0; i < ref.size(); ++i)
-                    expect_identical(got[i], ref[i],
-                                     sc.name + ", compact path, " + to_string(isa) + ", " +
-                                         std::to_string(lanes) + " lanes, x0 = " + std::to_string(sc.starts[i]));
-            }
-        }
+        expect_batch_equals_scalar(sc, ref, {8, 32}, ", compact path");
     }
 }
 
