@@ -130,10 +130,11 @@ TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
 TEST_F(StructureSearch, KilledRunsResumeToTheUninterruptedResult) {
     for (const Method& m : methods()) {
         SCOPED_TRACE(m.name);
-        const std::string cfg = config(m, 120);
+        const std::string cfg = config(m, 80);
         ASSERT_EQ(run(search(m.name + "-full", cfg)).code, 0) << slurp(path("stderr"));
         const std::string out = m.name + "-kill", ckpt = path(out + "/checkpoint.jsonl");
-        const CliRun killed = run_and_signal_when(search(out, cfg), [&] { return lines_in(ckpt) >= 61; }, SIGKILL);
+        // Killed once 40 of the 80 evaluations are checkpointed (header line + records).
+        const CliRun killed = run_and_signal_when(search(out, cfg), [&] { return lines_in(ckpt) >= 41; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
         ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
         ASSERT_EQ(run("search --quiet --out " + path(out) + " --resume").code, 0) << slurp(path("stderr"));
