@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "core/random_stream.hpp"
 
@@ -30,7 +29,6 @@ struct Partial {
     std::vector<double> x;
     std::size_t placed = 0;  // grains placed, in index order
     double depth = 0.0;      // y of the lowest placed grain (H before the first)
-    double value = 0.0;
     std::vector<std::vector<PathPoint>> paths;
 };
 
@@ -93,9 +91,7 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
                 empty.x[g.cy] = 0.0;
             }
             empty.depth = height;
-            const auto e = ev.evaluate(empty.x);
-            if (!e) break;
-            empty.value = e->value;
+            if (!ev.evaluate(empty.x)) break;  // the empty layout in the trace: T of a free fall
             empty.paths = objective.probe_paths(empty.x, s_.polish.path_every);
             std::vector<Partial> beam{std::move(empty)};
             for (std::uint64_t round = 0; !ev.stopped(); ++round) {
@@ -145,7 +141,6 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
                     c.x = batch[i];
                     c.placed = beam[parent[i]].placed + 1;
                     c.depth = depth[i];
-                    c.value = results[i]->value;
                     if (!ev.stopped()) c.paths = objective.probe_paths(c.x, s_.polish.path_every);
                     next.push_back(std::move(c));
                 }
