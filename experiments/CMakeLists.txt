@@ -1,16 +1,23 @@
+# The droptort command line and what its commands need, grouped by capability:
+#   cli/      the command line itself: parsing, the small commands, Ctrl-C, progress
+#   sweep/    droptort sweep: porosity sweeps and the fits of Fig. 4
+#   compare/  droptort compare: optimizer comparisons, their checkpoint and statistics
+#   search/   droptort search: its config, checkpoint and resume
+#   output/   files and pictures: atomic writes, best.json, Cairo rendering, archives, IOHprofiler
 add_library(droptort_experiments STATIC
-  archive_output.cpp
-  best_file.cpp cli.cpp compare.cpp compare_command.cpp compare_config.cpp ctrl_c.cpp ioh_output.cpp file_io.cpp fits.cpp generate_command.cpp medium_options.cpp
-  progress_line.cpp render.cpp
-  search_command.cpp search_config.cpp simulate_command.cpp statistics.cpp sweep.cpp sweep_command.cpp sweep_config.cpp
-  version.cpp)
+  cli/cli.cpp cli/ctrl_c.cpp cli/generate_command.cpp cli/medium_options.cpp cli/progress_line.cpp
+  cli/simulate_command.cpp cli/version.cpp
+  sweep/fits.cpp sweep/sweep.cpp sweep/sweep_command.cpp sweep/sweep_config.cpp
+  compare/compare.cpp compare/compare_checkpoint.cpp compare/compare_command.cpp compare/compare_config.cpp
+  compare/statistics.cpp
+  search/search_checkpoint.cpp search/search_command.cpp search/search_config.cpp
+  output/archive_output.cpp output/best_file.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
-target_sources(droptort_experiments PRIVATE search_checkpoint.cpp compare_checkpoint.cpp)
 target_compile_definitions(droptort_experiments PRIVATE
   DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
 
-add_executable(droptort main.cpp)
+add_executable(droptort cli/main.cpp)
 target_link_libraries(droptort PRIVATE droptort_experiments)
 
 if(DROPTORT_BUILD_BENCH)

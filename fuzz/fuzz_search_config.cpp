@@ -1,7 +1,7 @@
 // droptort.search/1 (experiments/search_config): the config, its inline medium and the
 // optimizer settings as `droptort search` reads them (a medium given as a file name is not
 // opened).
-#include "experiments/search_config.hpp"
+#include "experiments/search/search_config.hpp"
 #include "fuzz_json.hpp"
 #include "search/optimizer.hpp"
 

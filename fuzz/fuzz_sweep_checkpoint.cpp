@@ -1,6 +1,6 @@
 // A whole sweep checkpoint.jsonl as a resumed sweep reads it (experiments/sweep
 // read_sweep_checkpoint), against a small config: 2 porosities x 3 media x 2 droplets.
-#include "experiments/sweep.hpp"
+#include "experiments/sweep/sweep.hpp"
 #include "fuzz_json.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // droptort.sweep/1 (experiments/sweep_config): sweep_config_from_json and its round trip.
-#include "experiments/sweep_config.hpp"
+#include "experiments/sweep/sweep_config.hpp"
 #include "fuzz_json.hpp"
 
 DROPTORT_FUZZ_JSON(j, {

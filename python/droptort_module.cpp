@@ -1,6 +1,6 @@
 // droptort._droptort: the C++ side of `import droptort` (pybind11). Thin: every computation is
 // the library's (the batch kernel, the generators, the exact porosity) or the command line's
-// own code path run in-process (search, sweep, compare: experiments/cli.hpp), so Python and
+// own code path run in-process (search, sweep, compare: experiments/cli/cli.hpp), so Python and
 // the CLI give the same bits. Documents cross as JSON text (doubles round-trip exactly in
 // both nlohmann-json and Python's json), bulk data as numpy arrays. The GIL is released while
 // simulating or running a command; Ctrl-C is seen between chunks of work (simulate raises
@@ -22,9 +22,9 @@
 #include "core/json_io.hpp"
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/ctrl_c.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/cli/ctrl_c.hpp"
 #include "search/optimizer.hpp"
 
 namespace py = pybind11;

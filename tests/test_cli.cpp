@@ -5,7 +5,7 @@
 
 #include "core/json_io.hpp"
 #include "core/simulation.hpp"
-#include "experiments/progress_line.hpp"
+#include "experiments/cli/progress_line.hpp"
 
 namespace droptort {
 namespace {

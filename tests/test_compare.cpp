@@ -9,7 +9,7 @@
 #include <set>
 
 #include "cli_runner.hpp"
-#include "experiments/statistics.hpp"
+#include "experiments/compare/statistics.hpp"
 
 namespace droptort {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/random_stream.hpp"
-#include "experiments/fits.hpp"
+#include "experiments/sweep/fits.hpp"
 
 namespace droptort {
 namespace {

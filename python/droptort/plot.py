@@ -1,5 +1,5 @@
 """Pictures of media and droplet paths with matplotlib, in the style of the CLI's PNGs
-(experiments/render.cpp): grains grey, the grains a droplet touched darker, periodic images cut
+(experiments/output/render.cpp): grains grey, the grains a droplet touched darker, periodic images cut
 at the box's sides, centre-of-mass paths wrapped into the box (blue: exited, red: stuck or
 failed), the final ring red."""
 from __future__ import annotations

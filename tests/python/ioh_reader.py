@@ -1,7 +1,7 @@
 """A reader of IOHprofiler data written from the format's documentation, IOHanalyzer's
 "Supported Data Format" page (inst/shiny-server/markdown/dataformat.md,
 https://rdrr.io/cran/IOHanalyzer/f/inst/shiny-server/markdown/dataformat.md), checking every rule
-it states, independently of droptort's writer (experiments/ioh_output.cpp)."""
+it states, independently of droptort's writer (experiments/output/ioh_output.cpp)."""
 import csv
 import glob
 import io

@@ -1,4 +1,4 @@
-#include "experiments/compare_config.hpp"
+#include "experiments/compare/compare_config.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,7 +8,7 @@
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search_config.hpp"
+#include "experiments/search/search_config.hpp"
 #include "search/optimizer.hpp"
 
 namespace droptort {

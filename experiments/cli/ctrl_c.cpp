@@ -1,4 +1,4 @@
-#include "experiments/ctrl_c.hpp"
+#include "experiments/cli/ctrl_c.hpp"
 
 #include <csignal>
 #include <cstdlib>

@@ -1,9 +1,9 @@
-#include "experiments/best_file.hpp"
+#include "experiments/output/best_file.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search_config.hpp"
+#include "experiments/search/search_config.hpp"
 
 namespace droptort {
 

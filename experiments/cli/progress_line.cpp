@@ -1,4 +1,4 @@
-#include "experiments/progress_line.hpp"
+#include "experiments/cli/progress_line.hpp"
 
 #include <unistd.h>
 

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/droplet_result.hpp"
-#include "experiments/fits.hpp"
-#include "experiments/sweep_config.hpp"
+#include "experiments/sweep/fits.hpp"
+#include "experiments/sweep/sweep_config.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/ioh_output.hpp"
+#include "experiments/output/ioh_output.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/medium.hpp"
-#include "experiments/compare_config.hpp"
+#include "experiments/compare/compare_config.hpp"
 #include "objectives/robustness.hpp"
 #include "search/budget.hpp"
 

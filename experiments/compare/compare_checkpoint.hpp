@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "experiments/compare.hpp"
+#include "experiments/compare/compare.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/render.hpp"
+#include "experiments/output/render.hpp"
 
 #include <cairo.h>
 

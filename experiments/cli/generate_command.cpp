@@ -5,10 +5,10 @@
 #include "core/media_generators.hpp"
 #include "core/sim_params.hpp"
 #include "core/simulation.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/file_io.hpp"
-#include "experiments/medium_options.hpp"
-#include "experiments/render.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/output/file_io.hpp"
+#include "experiments/cli/medium_options.hpp"
+#include "experiments/output/render.hpp"
 
 namespace droptort {
 

@@ -8,11 +8,11 @@
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
 #include "objectives/tortuosity_objective.hpp"
-#include "experiments/best_file.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/file_io.hpp"
-#include "experiments/medium_options.hpp"
-#include "experiments/render.hpp"
+#include "experiments/output/best_file.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/output/file_io.hpp"
+#include "experiments/cli/medium_options.hpp"
+#include "experiments/output/render.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/commands.hpp"
+#include "experiments/cli/commands.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/sweep.hpp"
+#include "experiments/sweep/sweep.hpp"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "core/media_generators.hpp"
 #include "core/random_stream.hpp"
 #include "core/simulation.hpp"
-#include "experiments/file_io.hpp"
+#include "experiments/output/file_io.hpp"
 
 namespace droptort {
 

@@ -14,15 +14,15 @@
 #include <thread>
 
 #include "core/input_error.hpp"
-#include "experiments/compare_checkpoint.hpp"
+#include "experiments/compare/compare_checkpoint.hpp"
 #include "core/json_io.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/compare.hpp"
-#include "experiments/compare_config.hpp"
-#include "experiments/ctrl_c.hpp"
-#include "experiments/file_io.hpp"
-#include "experiments/ioh_output.hpp"
-#include "experiments/progress_line.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/compare/compare.hpp"
+#include "experiments/compare/compare_config.hpp"
+#include "experiments/cli/ctrl_c.hpp"
+#include "experiments/output/file_io.hpp"
+#include "experiments/output/ioh_output.hpp"
+#include "experiments/cli/progress_line.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/fits.hpp"
+#include "experiments/sweep/fits.hpp"
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/LevenbergMarquardt>

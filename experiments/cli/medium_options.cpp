@@ -1,4 +1,4 @@
-#include "experiments/medium_options.hpp"
+#include "experiments/cli/medium_options.hpp"
 
 #include "core/input_error.hpp"
 

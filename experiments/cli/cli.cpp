@@ -1,6 +1,6 @@
 // droptort: the command line (DESIGN §5). Exit codes: 0 success, 1 runtime failure,
 // 2 bad usage or input (one line naming the problem).
-#include "experiments/cli.hpp"
+#include "experiments/cli/cli.hpp"
 
 #include <tbb/global_control.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "core/input_error.hpp"
-#include "experiments/commands.hpp"
+#include "experiments/cli/commands.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/compare.hpp"
+#include "experiments/compare/compare.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search_config.hpp"
-#include "experiments/statistics.hpp"
-#include "experiments/sweep.hpp"
+#include "experiments/search/search_config.hpp"
+#include "experiments/compare/statistics.hpp"
+#include "experiments/sweep/sweep.hpp"
 #include "objectives/search_objective.hpp"
 #include "objectives/search_space.hpp"
 #include "search/evaluator.hpp"

@@ -1,4 +1,4 @@
-#include "experiments/sweep_config.hpp"
+#include "experiments/sweep/sweep_config.hpp"
 
 #include <cmath>
 

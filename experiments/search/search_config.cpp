@@ -1,10 +1,10 @@
-#include "experiments/search_config.hpp"
+#include "experiments/search/search_config.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
 #include "core/media_generators.hpp"
-#include "experiments/file_io.hpp"
+#include "experiments/output/file_io.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/archive_output.hpp"
+#include "experiments/output/archive_output.hpp"
 
 #include <cairo.h>
 
@@ -10,8 +10,8 @@
 #include "core/json_io.hpp"
 #include "core/simulation.hpp"
 #include "core/union_area.hpp"
-#include "experiments/file_io.hpp"
-#include "experiments/render.hpp"
+#include "experiments/output/file_io.hpp"
+#include "experiments/output/render.hpp"
 #include "objectives/search_space.hpp"
 
 namespace droptort {

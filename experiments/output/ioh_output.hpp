@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/compare.hpp"
-#include "experiments/compare_config.hpp"
+#include "experiments/compare/compare.hpp"
+#include "experiments/compare/compare_config.hpp"
 
 namespace droptort {
 

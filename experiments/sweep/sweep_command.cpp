@@ -15,14 +15,14 @@
 #include "core/input_error.hpp"
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/file_io.hpp"
-#include "experiments/progress_line.hpp"
-#include "experiments/fits.hpp"
-#include "experiments/render.hpp"
-#include "experiments/sweep.hpp"
-#include "experiments/sweep_config.hpp"
-#include "experiments/ctrl_c.hpp"
+#include "experiments/cli/commands.hpp"
+#include "experiments/output/file_io.hpp"
+#include "experiments/cli/progress_line.hpp"
+#include "experiments/sweep/fits.hpp"
+#include "experiments/output/render.hpp"
+#include "experiments/sweep/sweep.hpp"
+#include "experiments/sweep/sweep_config.hpp"
+#include "experiments/cli/ctrl_c.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/file_io.hpp"
+#include "experiments/output/file_io.hpp"
 
 #include <unistd.h>
 

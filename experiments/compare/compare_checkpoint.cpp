@@ -1,8 +1,8 @@
-#include "experiments/compare_checkpoint.hpp"
+#include "experiments/compare/compare_checkpoint.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
-#include "experiments/file_io.hpp"
+#include "experiments/output/file_io.hpp"
 
 namespace droptort {
 
