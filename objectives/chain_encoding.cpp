@@ -7,6 +7,8 @@
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
 #include "core/random_stream.hpp"
+#include "core/union_area.hpp"
+#include "objectives/search_space.hpp"
 
 namespace droptort {
 
@@ -25,9 +27,9 @@ double reflect(double v, double L) {
 }  // namespace
 
 void EncodingSettings::validate(int grains) const {
-    if (kind != "none" && kind != "chains")
-        throw InputError("encoding.kind", "must be \"none\" or \"chains\" (got \"" + kind + "\")");
-    if (kind == "chains" && (chains < 1 || chains > std::max(1, std::min(64, grains))))
+    if (kind != "none" && kind != "chains" && kind != "ramps")
+        throw InputError("encoding.kind", "must be \"none\", \"chains\" or \"ramps\" (got \"" + kind + "\")");
+    if (kind != "none" && (chains < 1 || chains > std::max(1, std::min(64, grains))))
         throw InputError("encoding.chains", "must be an integer in [1, min(64, grains) = " +
                                                 std::to_string(std::max(1, std::min(64, grains))) + "] (got " +
                                                 std::to_string(chains) + ")");
@@ -43,20 +45,22 @@ EncodingSettings encoding_settings_from_json(const nlohmann::json& j, const std:
     o.get("kind", s.kind);
     o.get("chains", s.chains);
     o.finish();
-    if (s.kind != "none" && s.kind != "chains")
-        throw InputError(o.path_of("kind"), "must be \"none\" or \"chains\" (got \"" + s.kind + "\")");
+    if (s.kind != "none" && s.kind != "chains" && s.kind != "ramps")
+        throw InputError(o.path_of("kind"), "must be \"none\", \"chains\" or \"ramps\" (got \"" + s.kind + "\")");
     if (s.chains < 1 || s.chains > 64) throw InputError(o.path_of("chains"), "must be an integer in [1, 64]");
     return s;
 }
 
-std::vector<double> decode_chains(const Medium& base, int chains, std::span<const double> p) {
-    const std::size_t n = base.grains.size();
-    const double W = base.domain.width, H = base.domain.height;
-    // Grain counts: shares of n by largest remainder (ties to the earlier chain).
+namespace {
+
+// Grain counts of the chains: shares of n by largest remainder (ties to the earlier chain).
+// The weight is parameter 'weight_at' of each chain's 'per_chain'.
+std::vector<std::size_t> chain_counts(std::size_t n, int chains, int per_chain, int weight_at,
+                                      std::span<const double> p) {
     std::vector<double> w(static_cast<std::size_t>(chains));
     double total = 0.0;
     for (int c = 0; c < chains; ++c) {
-        const double v = p[static_cast<std::size_t>(c * kChainParameters + 5)];
+        const double v = p[static_cast<std::size_t>(c * per_chain + weight_at)];
         w[static_cast<std::size_t>(c)] = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
         total += w[static_cast<std::size_t>(c)];
     }
@@ -79,16 +83,27 @@ std::vector<double> decode_chains(const Medium& base, int chains, std::span<cons
         rest[c] = -1.0;
         ++given;
     }
+    return count;
+}
+
+// Lays count[c] consecutive grains (from grain 'first' on, in index order) along each chain;
+// q(c) gives chain c's x, y, angle, spacing and bend. The other grains keep their given place.
+// Returns the layout; 'first_of' receives each chain's first grain index.
+template <class ChainParameters>
+std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t>& count, ChainParameters q,
+                               std::vector<std::size_t>* first_of = nullptr) {
+    const std::size_t n = base.grains.size();
+    const double W = base.domain.width, H = base.domain.height;
     std::vector<double> x(2 * n);
     for (std::size_t g = 0; g < n; ++g) {  // the grains no chain takes stay where they are
         x[2 * g] = base.grains[g].x;
         x[2 * g + 1] = base.grains[g].y;
     }
     std::size_t g = 0;
-    for (std::size_t c = 0; c < w.size(); ++c) {
-        const double* q = p.data() + c * kChainParameters;
-        double px = q[0], py = q[1], dir = q[2];
-        const double spacing = q[3], bend = q[4];
+    for (std::size_t c = 0; c < count.size(); ++c) {
+        if (first_of) first_of->push_back(g);
+        const auto [x0, y0, angle, spacing, bend] = q(c);
+        double px = x0, py = y0, dir = angle;
         for (std::size_t k = 0; k < count[c]; ++k, ++g) {
             if (k > 0) {
                 const double d = spacing * (base.grains[g - 1].r + base.grains[g].r);
@@ -105,27 +120,91 @@ std::vector<double> decode_chains(const Medium& base, int chains, std::span<cons
     return x;
 }
 
+struct ChainGeometry {
+    double x, y, angle, spacing, bend;
+};
+
+}  // namespace
+
+double ramp_porosity_floor(const Objective& objective, const Medium& base) {
+    std::vector<double> x;
+    for (const Grain& g : base.grains) x.insert(x.end(), {g.x, g.y});
+    // constraint() is |phi - phi0| - tol, so at the given layout itself it is -tol. The margin
+    // keeps a repaired layout clear of the band's edge.
+    return measured_porosity(base) + objective.constraint(x) + 1e-9;
+}
+
+int encoding_parameters(const std::string& kind) { return kind == "ramps" ? kRampParameters : kChainParameters; }
+
+std::vector<double> decode_chains(const Medium& base, int chains, std::span<const double> p) {
+    const auto count = chain_counts(base.grains.size(), chains, kChainParameters, 5, p);
+    return lay_chains(base, count, [&](std::size_t c) {
+        const double* q = p.data() + c * kChainParameters;
+        return ChainGeometry{q[0], q[1], q[2], q[3], q[4]};
+    });
+}
+
+std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor) {
+    std::vector<std::size_t> count = chain_counts(base.grains.size(), ramps, kRampParameters, 4, p);
+    std::vector<std::size_t> first;
+    std::vector<double> x = lay_chains(
+        base, count,
+        [&](std::size_t c) {
+            const double* q = p.data() + c * kRampParameters;
+            return ChainGeometry{q[0], q[1], q[2], q[3], 0.0};
+        },
+        &first);
+    // The repair (see the header): hide the longest ramp's last visible grain under its first,
+    // until the layout covers no more of the box than the constraint allows. Its porosity is
+    // the objective's own (with_layout wraps and reflects as the objective does). The grains
+    // are not finite-checked here: a non-finite parameter makes the objective reject the layout.
+    std::vector<std::size_t> visible = count;
+    for (double phi = measured_porosity(with_layout(base, x)); phi < porosity_floor && std::isfinite(phi);) {
+        const std::size_t c =
+            static_cast<std::size_t>(std::max_element(visible.begin(), visible.end()) - visible.begin());
+        if (visible[c] <= 1) break;  // every ramp is one grain: nothing more to hide
+        --visible[c];
+        const std::size_t g = first[c] + visible[c], head = first[c];
+        x[2 * g] = x[2 * head];
+        x[2 * g + 1] = x[2 * head + 1];
+        phi = measured_porosity(with_layout(base, x));
+    }
+    return x;
+}
+
 EncodedObjective::EncodedObjective(const Objective& inner, const Medium& base, EncodingSettings s,
                                    std::uint64_t seed)
     : inner_(inner), base_(base), s_(std::move(s)) {
     s_.validate(static_cast<int>(base_.grains.size()));
     const double W = base_.domain.width, H = base_.domain.height;
     RandomStream rng(seed, kEncodingStream);
+    const bool ramps = s_.kind == "ramps";
+    if (ramps) porosity_floor_ = ramp_porosity_floor(inner_, base_);
+    const int per = encoding_parameters(s_.kind);
     for (int c = 0; c < s_.chains; ++c) {
-        const double lo[kChainParameters] = {0.0, 0.0, -kPi, 0.0, -0.5, 0.0};
-        const double hi[kChainParameters] = {W, H, kPi, 1.5, 0.5, 1.0};
-        const bool periodic[kChainParameters] = {base_.domain.periodic_x, false, true, false, false, false};
-        for (int k = 0; k < kChainParameters; ++k) {
-            space_.lower.push_back(lo[k]);
-            space_.upper.push_back(hi[k]);
-            space_.periodic.push_back(periodic[k]);
-            const double u = rng.uniform(lo[k], hi[k]);
-            space_.start.push_back(k == 5 ? 0.0 : u);  // weights 0: the given medium
+        const double chain_lo[kChainParameters] = {0.0, 0.0, -kPi, 0.0, -0.5, 0.0};
+        const double chain_hi[kChainParameters] = {W, H, kPi, 1.5, 0.5, 1.0};
+        const bool chain_periodic[kChainParameters] = {base_.domain.periodic_x, false, true, false, false, false};
+        const double ramp_lo[kRampParameters] = {0.0, 0.0, -kPi, 0.5, 0.0};
+        const double ramp_hi[kRampParameters] = {W, H, 0.0, 1.5, 1.0};
+        const bool ramp_periodic[kRampParameters] = {base_.domain.periodic_x, false, false, false, false};
+        for (int k = 0; k < per; ++k) {
+            const double lo = ramps ? ramp_lo[k] : chain_lo[k], hi = ramps ? ramp_hi[k] : chain_hi[k];
+            space_.lower.push_back(lo);
+            space_.upper.push_back(hi);
+            space_.periodic.push_back(ramps ? ramp_periodic[k] : chain_periodic[k]);
+            const double u = rng.uniform(lo, hi);
+            space_.start.push_back(k == per - 1 ? 0.0 : u);  // weights 0: the given medium
             space_.grain.push_back(-1);
             space_.axis.push_back(-1);
             space_.radius.push_back(0.0);
         }
     }
+}
+
+std::vector<double> EncodedObjective::decode(std::span<const double> p) const {
+    if (s_.kind == "ramps") return decode_ramps(base_, s_.chains, p, porosity_floor_);
+    return decode_chains(base_, s_.chains, p);
 }
 
 nlohmann::json EncodedObjective::settings() const {

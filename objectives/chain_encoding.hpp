@@ -20,6 +20,22 @@
 // start point has every weight 0, so it decodes to the given medium itself (every search's
 // evaluation 1); its other parameters are drawn uniformly in their box from the search seed.
 // The encoding knows nothing of any known layout.
+//
+// Kind "ramps" is the same idea narrowed to what can carry a falling droplet: R straight chains
+// (ramps), five parameters each, in this order:
+//   x, y    the centre of its first grain, as for chains
+//   angle   its direction, in [-pi, 0] (periodic: downhill only, -pi/2 straight down, 0 and -pi
+//           horizontal to the right and to the left)
+//   spacing as for chains, in [0.5, 1.5]
+//   weight  as for chains
+// A ramp of touching or spaced grains covers more area than the given medium's overlapping
+// grains, so its layouts would mostly break the porosity constraint. The decoder repairs that:
+// while the layout covers more of the box than the porosity constraint allows (porosity below
+// the start's minus the tolerance), it lays the last grain of the longest ramp onto that ramp's
+// first grain, where it adds no area. Every decoded layout thus has a porosity at or just above
+// the band's lower edge (by less than one grain's area) or above, and the optimizer searches
+// ramps, not the constraint. The start point decodes to
+// the given medium (every weight 0), as for chains.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -33,8 +49,8 @@
 namespace droptort {
 
 struct EncodingSettings {
-    std::string kind = "none";  // "none" | "chains"
-    int chains = 3;             // C
+    std::string kind = "none";  // "none" | "chains" | "ramps"
+    int chains = 3;             // C: chains, or ramps
     void validate(int grains) const;  // throws InputError naming the field (under "encoding.")
 };
 
@@ -43,9 +59,18 @@ nlohmann::json encoding_settings_to_json(const EncodingSettings& s);
 EncodingSettings encoding_settings_from_json(const nlohmann::json& j, const std::string& path);
 
 inline constexpr int kChainParameters = 6;
+inline constexpr int kRampParameters = 5;
+
+// Parameters per chain of an encoding kind ("chains" 6, "ramps" 5).
+int encoding_parameters(const std::string& kind);
 
 // The full layout (x0, y0, x1, y1, ...) of 'base''s grains that parameters p decode to.
 std::vector<double> decode_chains(const Medium& base, int chains, std::span<const double> p);
+// The same for ramps, repaired up to porosity 'porosity_floor' (see above).
+std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor);
+// The repair's floor for an objective over base's full layout: the lowest porosity its
+// constraint accepts (the start's minus the tolerance; read off constraint() at the start).
+double ramp_porosity_floor(const Objective& objective, const Medium& base);
 
 // An objective over the encoding's parameters: evaluates the decoded layout with 'inner'
 // (whose space must be the full layout of 'base').
@@ -62,13 +87,14 @@ public:
         return inner_.probe_paths(decode(p), every);
     }
 
-    std::vector<double> decode(std::span<const double> p) const { return decode_chains(base_, s_.chains, p); }
+    std::vector<double> decode(std::span<const double> p) const;
 
 private:
     const Objective& inner_;
     Medium base_;
     EncodingSettings s_;
     SearchSpace space_;
+    double porosity_floor_ = 0.0;
 };
 
 }  // namespace droptort

@@ -23,7 +23,7 @@ SearchObjective::SearchObjective(const Medium& start, const SimParams& params, c
         sub_ = std::make_unique<SubspaceObjective>(full_, grains_near_paths(start, paths, restrict_distance));
         if (sub_->grains().empty()) throw InputError("restrict.distance", "selects no grain: increase it");
     }
-    if (encoding.kind == "chains") enc_ = std::make_unique<EncodedObjective>(full_, start, encoding, seed);
+    if (encoding.kind != "none") enc_ = std::make_unique<EncodedObjective>(full_, start, encoding, seed);
 }
 
 const Objective& SearchObjective::objective() const {

@@ -1,6 +1,7 @@
 // The optimizer registry: every name droptort accepts, with its settings parsed strictly.
 #include "core/input_error.hpp"
 #include "search/beam_search.hpp"
+#include "search/ramp_search.hpp"
 #include "core/json_object.hpp"
 #include "search/local_search.hpp"
 #include "search/map_elites.hpp"
@@ -17,6 +18,7 @@ std::vector<OptimizerInfo> optimizer_list() {
         {"local-search", "the paper's local search: perturb all grains, every 10th step one touched grain; accept increases (batch K in parallel)"},
         {"random-search", "baseline: random layouts of the same grains"},
         {"path-guided", "local search whose moves put untouched grains under the droplets' recorded paths (batch K in parallel)"},
+        {"ramp-search", "random layouts of the ramps encoding, the best refined over their ramps, then polished path-guided over the grains"},
         {"beam", "constructive beam search: grows the layout top-down, grain by grain under the droplets' paths, then polishes it path-guided"},
         {"map-elites", "MAP-Elites archive over (grains touched, porosity) with path-guided variation; exports the archive"},
     };
@@ -93,6 +95,24 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
         check_range(s.polish.batch >= 1 && s.polish.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
         read_path_guided_moves(o, s.polish);
         opt = std::make_unique<BeamSearch>(s);
+    } else if (name == "ramp-search") {
+        RampSearchSettings s;
+        o.get("max_ramps", s.max_ramps);
+        o.get("samples", s.samples);
+        o.get("elites", s.elites);
+        o.get("refine", s.refine);
+        o.get("ramp_step", s.step);
+        o.get("patience", s.patience);
+        o.get("batch", s.polish.batch);
+        check_range(s.max_ramps >= 1 && s.max_ramps <= 64, o.path_of("max_ramps"), "an integer in [1, 64]");
+        check_range(s.samples >= 0 && s.samples <= 100000000, o.path_of("samples"), "an integer in [0, 1e8]");
+        check_range(s.elites >= 1 && s.elites <= 1000, o.path_of("elites"), "an integer in [1, 1000]");
+        check_range(s.refine >= 0 && s.refine <= 100000000, o.path_of("refine"), "an integer in [0, 1e8]");
+        check_range(s.step > 0.0 && s.step <= 1.0, o.path_of("ramp_step"), "in (0, 1]");
+        check_range(s.patience >= 1 && s.patience <= 1000, o.path_of("patience"), "an integer in [1, 1000]");
+        check_range(s.polish.batch >= 1 && s.polish.batch <= 4096, o.path_of("batch"), "an integer in [1, 4096]");
+        read_path_guided_moves(o, s.polish);
+        opt = std::make_unique<RampSearch>(s);
     } else if (name == "map-elites") {
         MapElitesSettings s;
         s.moves.step = 0.01;

@@ -1,5 +1,5 @@
 // The structure-finding searches (issue 12): path-guided local search, MAP-Elites, the
-// constructive beam search, and the chain encoding under NLopt and pagmo. Each spends exactly its budget, is deterministic for 1
+// constructive beam search, the ramp search, and the chain encoding under NLopt and pagmo. Each spends exactly its budget, is deterministic for 1
 // and 2 threads, resumes after SIGKILL to the uninterrupted result, exports a best.json that
 // replays bit for bit, and improves the held-out T of a small medium.
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include "cli_runner.hpp"
 #include "core/input_error.hpp"
 #include "core/media_generators.hpp"
+#include "core/union_area.hpp"
 #include "objectives/chain_encoding.hpp"
 #include "search/path_guided.hpp"
 
@@ -32,6 +33,8 @@ const std::vector<Method>& methods() {
         {"path-guided", R"("optimizer": "path-guided", "optimizer_settings": {"batch": 3})"},
         {"map-elites", R"("optimizer": "map-elites", "optimizer_settings": {"batch": 3, "bins": 5})"},
         {"beam", R"("optimizer": "beam", "optimizer_settings": {"beam": 2, "children": 3, "batch": 3})"},
+        // 12 samples, 2 elites refined with 9 evaluations each, then the polish: all three phases.
+        {"ramp-search", R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 9})"},
         {"chains-cmaes", R"("optimizer": "pagmo:cmaes", "optimizer_settings": {"population": 6, "sigma0": 0.2},
                             "encoding": {"kind": "chains", "chains": 2})"},
         {"chains-sbplx", R"("optimizer": "nlopt:LN_SBPLX", "encoding": {"kind": "chains", "chains": 2})"},
@@ -151,15 +154,16 @@ double held_out(const json& b) {
     return NAN;
 }
 
-TEST_F(StructureSearch, PathGuidedMapElitesAndBeamImproveTheHeldOutTOfASmallMedium) {
+TEST_F(StructureSearch, PathGuidedMapElitesBeamAndRampSearchImproveTheHeldOutTOfASmallMedium) {
     // Budgets stated: 160 evaluations of 4 starts for the path-guided search, 240 for MAP-Elites
     // (its parents spread over the archive), 360 for the beam search (one construction of about
-    // 170 evaluations, then its polish). The start layout's own held-out report is the bar (a
+    // 170 evaluations, then its polish), 200 for the ramp search (60 samples, 2 x 30 refining,
+    // then its polish). The start layout's own held-out report is the bar (a
     // 1-evaluation search exports the start). Over seeds 1 ... 5 the median held-out T of each
     // method's best must beat it, and at least 3 of the 5 must (the dynamics are chaotic and
     // the held-out report has 10 starts, so single runs may land below).
 #ifdef DROPTORT_SANITIZED
-    GTEST_SKIP() << "15 searches: measured in the release suite (the sanitizer suite covers the same code above)";
+    GTEST_SKIP() << "20 searches: measured in the release suite (the sanitizer suite covers the same code above)";
 #endif
     const Method start_only = {"start", R"("optimizer": "random-search")"};
     ASSERT_EQ(run(search("start", config(start_only, 1))).code, 0);
@@ -169,7 +173,9 @@ TEST_F(StructureSearch, PathGuidedMapElitesAndBeamImproveTheHeldOutTOfASmallMedi
         {methods()[0], 160},
         {methods()[1], 240},
         {{"beam", R"("optimizer": "beam", "optimizer_settings": {"beam": 2, "children": 3, "constructions": 1, "batch": 3})"},
-         360}};
+         360},
+        {{"ramp-search", R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 60, "elites": 2, "refine": 30})"},
+         200}};
     for (const auto& [m, budget] : runs) {
         SCOPED_TRACE(m.name);
         std::vector<double> h;
@@ -216,8 +222,12 @@ TEST_F(StructureSearch, BadSettingsNameTheField) {
     expect_one_line_error(run(search("x", path("r.json"))), "optimizer_settings.relocate: must be in [0, 1]");
     write("b.json", R"({"optimizer": "map-elites", "optimizer_settings": {"bins": 0}})");
     expect_one_line_error(run(search("x", path("b.json"))), "optimizer_settings.bins: must be");
+    write("s.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"max_ramps": 0}})");
+    expect_one_line_error(run(search("x", path("s.json"))), "optimizer_settings.max_ramps: must be an integer in [1, 64]");
+    write("t.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"ramp_step": 2}})");
+    expect_one_line_error(run(search("x", path("t.json"))), "optimizer_settings.ramp_step: must be in (0, 1]");
     write("e.json", R"({"encoding": {"kind": "spiral"}})");
-    expect_one_line_error(run(search("x", path("e.json"))), "encoding.kind: must be \"none\" or \"chains\"");
+    expect_one_line_error(run(search("x", path("e.json"))), "encoding.kind: must be \"none\", \"chains\" or \"ramps\"");
     write("c.json", R"({"encoding": {"kind": "chains", "chains": 500}})");
     expect_one_line_error(run(search("x", path("c.json"))), "encoding.chains: must be");
     write("k.json", R"({"encoding": {"kind": "chains", "links": 2}})");
@@ -334,6 +344,59 @@ TEST(ChainEncoding, StartPointIsDrawnInTheBoxFromTheSeed) {
     }
     s.chains = 11;  // more chains than grains
     EXPECT_THROW(EncodedObjective(flat, m, s, 1), InputError);
+    s.kind = "ramps";
+    s.chains = 2;
+    const EncodedObjective r(flat, m, s, 1);
+    ASSERT_EQ(r.space().size(), 10u);  // five parameters per ramp
+    for (std::size_t k = 0; k < 10; ++k) {
+        EXPECT_GE(r.space().start[k], r.space().lower[k]);
+        EXPECT_LE(r.space().start[k], r.space().upper[k]);
+    }
+    EXPECT_EQ(r.space().upper[2], 0.0);  // downhill only
+    EXPECT_EQ(r.space().start[4], 0.0);  // weights 0: the given medium
+}
+
+// 20 grains of r = 0.05 in a 1 x 1 periodic box, heavily overlapping (a few clumps), so that
+// a ramp of touching grains covers more than they do.
+Medium clumped_medium() {
+    Medium m;
+    for (int i = 0; i < 20; ++i) m.grains.push_back({0.2 + 0.15 * (i % 4), 0.3 + 0.01 * (i / 4), 0.05});
+    return m;
+}
+
+TEST(RampEncoding, RepairsThePorosityByHidingTheRampsTailUnderItsHead) {
+    Medium m = clumped_medium();
+    const double phi0 = measured_porosity(m);
+    // One ramp, every grain, touching grains 0.2 rad below the horizontal from (0.1, 0.9).
+    const std::vector<double> p = {0.1, 0.9, -0.2, 1.0, 1.0};
+    const std::vector<double> x = decode_ramps(m, 1, p, phi0);
+    Medium d = m;
+    for (std::size_t g = 0; g < m.grains.size(); ++g) d.grains[g] = {x[2 * g], x[2 * g + 1], 0.05};
+    EXPECT_GE(measured_porosity(d), phi0);
+    // The visible grains follow the ramp; the hidden ones, at its end, sit on its first grain.
+    std::size_t visible = 1;
+    while (visible < m.grains.size() && !(x[2 * visible] == x[0] && x[2 * visible + 1] == x[1])) ++visible;
+    ASSERT_GT(visible, 2u);
+    ASSERT_LT(visible, m.grains.size()) << "nothing hidden: the test medium covers too little";
+    for (std::size_t g = 1; g < visible; ++g) {
+        const double cx = 0.1 + 0.1 * static_cast<double>(g) * std::cos(-0.2);
+        EXPECT_NEAR(x[2 * g], cx - std::floor(cx), 1e-12) << g;
+        EXPECT_NEAR(x[2 * g + 1], 0.9 + 0.1 * static_cast<double>(g) * std::sin(-0.2), 1e-12) << g;
+    }
+    for (std::size_t g = visible; g < m.grains.size(); ++g) {
+        EXPECT_EQ(x[2 * g], x[0]) << g;
+        EXPECT_EQ(x[2 * g + 1], x[1]) << g;
+    }
+    // Minimal: with one grain fewer hidden the layout would cover more than the given medium.
+    const double cx = 0.1 + 0.1 * static_cast<double>(visible) * std::cos(-0.2);
+    d.grains[visible] = {cx - std::floor(cx), 0.9 + 0.1 * static_cast<double>(visible) * std::sin(-0.2), 0.05};
+    EXPECT_LT(measured_porosity(d), phi0);
+    // Weights 0: the given medium itself; a floor of 0 hides nothing.
+    const std::vector<double> none = {0.1, 0.9, -0.2, 1.0, 0.0};
+    const std::vector<double> z = decode_ramps(m, 1, none, phi0);
+    for (std::size_t g = 0; g < m.grains.size(); ++g) EXPECT_EQ(z[2 * g], m.grains[g].x);
+    const std::vector<double> all = decode_ramps(m, 1, p, 0.0);
+    for (std::size_t g = 1; g < m.grains.size(); ++g) EXPECT_FALSE(all[2 * g] == all[0] && all[2 * g + 1] == all[1]) << g;
 }
 
 }  // namespace

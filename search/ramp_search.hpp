@@ -1,0 +1,49 @@
+#pragma once
+// Ramp search: global search over a generative encoding, then local search over the grains.
+// The layouts that carry a droplet furthest are coherent (ramps it rolls along, wrapping around
+// the periodic box), and a coordinate-wise search almost never assembles them; but among random
+// layouts of the ramps encoding (objectives/chain_encoding.hpp: straight downhill chains of the
+// given grains, porosity repaired by hiding grains under a ramp's head) a few in a thousand
+// already are such structures. Three phases, each from the best of the one before:
+//   1. sample: `samples` random ramp layouts, 1 ... max_ramps ramps with every grain taken
+//      (their weights drawn and scaled to sum 1), the rest of each ramp's parameters uniform in
+//      the encoding's box;
+//   2. refine: from each of the `elites` best samples in turn, accept-if-better over the ramp
+//      parameters (K candidates per iteration, each parameter moved uniformly in +-step x its box
+//      width, the step halved after `patience` iterations without improvement), `refine`
+//      evaluations per elite;
+//   3. polish: the path-guided local search over the grains themselves for the rest of the
+//      budget, with the search's own porosity constraint (the given medium's, not the ramps').
+// With an evaluation budget smaller than phases 1 and 2 together over 0.8, both shrink in
+// proportion, so that the polish always has a fifth of it (a time budget alone keeps them).
+// The decoded layouts are ordinary layouts of the search space, so the trace, best.json and
+// --resume are the evaluator's as for every optimizer. Over a space without grain coordinates
+// (an encoding, a subspace of some grains) phases 1 and 2 are skipped: the encoding needs every
+// grain of the medium.
+#include "search/optimizer.hpp"
+#include "search/path_guided.hpp"
+
+namespace droptort {
+
+struct RampSearchSettings {
+    int max_ramps = 3;      // ramps per sampled layout: 1 ... max_ramps (uniform)
+    long samples = 3000;    // phase 1 evaluations
+    int elites = 3;         // samples refined in phase 2
+    long refine = 1500;     // phase 2 evaluations per elite
+    double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
+    int patience = 4;       // iterations without improvement before the step halves
+    PathGuidedSettings polish;  // phase 3 (its batch is phase 1's and 2's too)
+};
+
+class RampSearch final : public Optimizer {
+public:
+    explicit RampSearch(RampSearchSettings s) : s_(s) {}
+    void run(Evaluator& evaluator, std::uint64_t seed) override;
+    std::string name() const override { return "ramp-search"; }
+    nlohmann::json settings() const override;
+
+private:
+    RampSearchSettings s_;
+};
+
+}  // namespace droptort
