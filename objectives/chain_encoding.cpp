@@ -155,20 +155,37 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
         },
         &first);
     // The repair (see the header): hide the longest ramp's last visible grain under its first,
-    // until the layout covers no more of the box than the constraint allows. Its porosity is
-    // the objective's own (with_layout wraps and reflects as the objective does). The grains
-    // are not finite-checked here: a non-finite parameter makes the objective reject the layout.
-    std::vector<std::size_t> visible = count;
-    for (double phi = measured_porosity(with_layout(base, x)); phi < porosity_floor && std::isfinite(phi);) {
-        const std::size_t c =
-            static_cast<std::size_t>(std::max_element(visible.begin(), visible.end()) - visible.begin());
-        if (visible[c] <= 1) break;  // every ramp is one grain: nothing more to hide
-        --visible[c];
-        const std::size_t g = first[c] + visible[c], head = first[c];
-        x[2 * g] = x[2 * head];
-        x[2 * g + 1] = x[2 * head + 1];
-        phi = measured_porosity(with_layout(base, x));
+    // step by step, until the layout covers no more of the box than the constraint allows. Its
+    // porosity is the objective's own (with_layout wraps and reflects as the objective does).
+    // Hiding a grain inside an equal one never adds area, so the porosity after k steps does not
+    // decrease with k, and the fewest steps are found by bisection (a fine medium has hundreds
+    // of grains); with unequal radii the bisection still ends at a step count that meets the
+    // floor. Non-finite parameters are left for the objective to reject.
+    const auto hidden = [&](std::size_t k) {
+        std::vector<std::size_t> visible = count;
+        std::vector<double> h = x;
+        for (std::size_t step = 0; step < k; ++step) {
+            const std::size_t c =
+                static_cast<std::size_t>(std::max_element(visible.begin(), visible.end()) - visible.begin());
+            if (visible[c] <= 1) break;  // every ramp is one grain: nothing more to hide
+            --visible[c];
+            const std::size_t g = first[c] + visible[c], head = first[c];
+            h[2 * g] = h[2 * head];
+            h[2 * g + 1] = h[2 * head + 1];
+        }
+        return h;
+    };
+    const auto porosity = [&](const std::vector<double>& h) { return measured_porosity(with_layout(base, h)); };
+    const double phi = porosity(x);
+    if (!(phi < porosity_floor)) return x;  // also a NaN: nothing to repair
+    std::size_t lo = 0, hi = 0;  // porosity(hidden(lo)) < floor <= porosity(hidden(hi)), if any
+    for (std::size_t c : count) hi += c;
+    if (porosity(hidden(hi)) < porosity_floor) return hidden(hi);  // as far as hiding goes
+    while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (porosity(hidden(mid)) < porosity_floor ? lo : hi) = mid;
     }
+    x = hidden(hi);
     return x;
 }
 

@@ -12,7 +12,7 @@ out="${3:-results/search}"
 methods="${METHODS:-path-guided beam map-elites chains-cmaes}"
 bash scripts/deps.sh python3-matplotlib
 bash scripts/build.sh release droptort
-D=build/release/experiments/droptort
+D="${DROPTORT:-build/release/experiments/droptort}"  # DROPTORT=another binary (e.g. a copy kept while you rebuild)
 mkdir -p "$out/media"
 $D generate --quiet --porosity 0.7 --seed 1 --out "$out/media/default.json"
 $D generate --quiet --porosity 0.7 --seed 2 --out "$out/media/seed2.json"
