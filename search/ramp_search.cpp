@@ -81,19 +81,11 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             return a.e.fitness > b.e.fitness;
         };
         const std::size_t K = static_cast<std::size_t>(s_.polish.batch);
-        // A budget too small for phases 1 and 2 shrinks both in proportion to 80% of it.
-        long samples = s_.samples, refine = s_.refine;
-        const double planned = static_cast<double>(samples) + static_cast<double>(s_.elites) * static_cast<double>(refine);
-        const double room = 0.8 * static_cast<double>(ev.budget().max_evaluations);
-        if (planned > room) {
-            samples = static_cast<long>(std::floor(static_cast<double>(samples) * room / planned));
-            refine = static_cast<long>(std::floor(static_cast<double>(refine) * room / planned));
-        }
         // Phase 1: random ramp layouts, K per batch; the `elites` best kept (ties: the earlier).
         std::vector<Ramps> elites;
-        for (long i = 0; i < samples && !ev.stopped();) {
+        for (long i = 0; i < s_.samples && !ev.stopped();) {
             std::vector<Ramps> batch;
-            for (; batch.size() < K && i < samples; ++i) {
+            for (; batch.size() < K && i < s_.samples; ++i) {
                 RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
                 Ramps c;
                 c.count = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
@@ -125,9 +117,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             const RampBox box = ramp_box(cur.count, base.domain.width, height);
             double step = s_.step;
             int idle = 0;
-            for (long used = 0, it = 0; used < refine && !ev.stopped(); ++it) {
+            for (long used = 0, it = 0; used < s_.refine && !ev.stopped(); ++it) {
                 std::vector<Ramps> batch;
-                for (std::size_t k = 0; k < K && used + static_cast<long>(k) < refine; ++k) {
+                for (std::size_t k = 0; k < K && used + static_cast<long>(k) < s_.refine; ++k) {
                     RandomStream rng(seed, kRefineStreams + (el * 1000003 + static_cast<std::uint64_t>(it)) * K + k);
                     Ramps c = cur;
                     for (std::size_t q = 0; q < c.p.size(); ++q) {

@@ -14,8 +14,9 @@
 //      evaluations per elite;
 //   3. polish: the path-guided local search over the grains themselves for the rest of the
 //      budget, with the search's own porosity constraint (the given medium's, not the ramps').
-// With an evaluation budget smaller than phases 1 and 2 together over 0.8, both shrink in
-// proportion, so that the polish always has a fifth of it (a time budget alone keeps them).
+// The phases' sizes are settings, not shares of the budget, so that a search resumed with a
+// larger budget continues the one it was (the defaults fit `droptort search`'s default 2 000
+// evaluations; experiments/configs/search-ramp-search.json sizes them for 10 minutes).
 // The decoded layouts are ordinary layouts of the search space, so the trace, best.json and
 // --resume are the evaluator's as for every optimizer. Over a space without grain coordinates
 // (an encoding, a subspace of some grains) phases 1 and 2 are skipped: the encoding needs every
@@ -27,9 +28,9 @@ namespace droptort {
 
 struct RampSearchSettings {
     int max_ramps = 3;      // ramps per sampled layout: 1 ... max_ramps (uniform)
-    long samples = 3000;    // phase 1 evaluations
-    int elites = 3;         // samples refined in phase 2
-    long refine = 1500;     // phase 2 evaluations per elite
+    long samples = 800;     // phase 1 evaluations
+    int elites = 2;         // samples refined in phase 2
+    long refine = 400;      // phase 2 evaluations per elite
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves
     PathGuidedSettings polish;  // phase 3 (its batch is phase 1's and 2's too)

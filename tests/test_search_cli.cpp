@@ -181,8 +181,11 @@ TEST_F(SearchCli, CtrlCStopsAndKeepsTheBest) {
 }
 
 TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
-    // A small held-out report: this test runs nine searches, also under the sanitizers.
-    write("few.json", R"({"robustness": {"starts": 5}})");
+    // A small held-out report: this test runs nine searches, also under the sanitizers. The
+    // path-guided search (the evaluator's resume is the same for every optimizer; the default
+    // ramp search's layouts carry droplets 3 times as far, so they cost 3 times as much here,
+    // and its own kill test is in test_structure_search.cpp).
+    write("few.json", R"({"optimizer": "path-guided", "robustness": {"starts": 5}})");
     const std::string opts = "--objective single --evaluations 300 --config " + path("few.json");
     ASSERT_EQ(run(search("full", opts)).code, 0);
     // Stopped by its budget, then continued.

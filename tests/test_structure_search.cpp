@@ -24,6 +24,14 @@ using nlohmann::json;
 using test::CliRun;
 namespace fs = std::filesystem;
 
+// The sanitizer suite runs every test below with half the budgets (the same code paths, at
+// about a tenth of the speed).
+#ifdef DROPTORT_SANITIZED
+constexpr long kShrink = 2;
+#else
+constexpr long kShrink = 1;
+#endif
+
 // Each method as a search config (settings small enough for a 28-grain medium and short runs).
 struct Method {
     std::string name, config;
@@ -75,14 +83,15 @@ protected:
 TEST_F(StructureSearch, EachMethodSpendsExactlyItsBudgetOnOneOrTwoThreads) {
     for (const Method& m : methods()) {
         SCOPED_TRACE(m.name);
-        const std::string cfg = config(m, 40);
+        const long budget = 40 / kShrink;
+        const std::string cfg = config(m, budget);
         ASSERT_EQ(run(search(m.name + "1", cfg, "--threads 1")).code, 0) << slurp(path("stderr"));
         ASSERT_EQ(run(search(m.name + "2", cfg, "--threads 2")).code, 0) << slurp(path("stderr"));
         const json b = best(m.name + "1");
-        EXPECT_EQ(b["evaluations"].get<long>(), 40);
+        EXPECT_EQ(b["evaluations"].get<long>(), budget);
         EXPECT_EQ(b["stop_reason"], "evaluations");
         const auto t1 = trace(m.name + "1");
-        EXPECT_EQ(t1.size(), 41u);  // header + 40 evaluations
+        EXPECT_EQ(static_cast<long>(t1.size()), budget + 1);  // header + the evaluations
         EXPECT_EQ(t1, trace(m.name + "2"));
         EXPECT_EQ(b["value"], best(m.name + "2")["value"]);
         EXPECT_EQ(b["medium"], best(m.name + "2")["medium"]);
@@ -104,10 +113,11 @@ TEST_F(StructureSearch, EachMethodRunsOnEveryKindOfMedium) {
         for (const Method& m : methods()) {
             SCOPED_TRACE(m.name + " on " + medium);
             const std::string out = m.name + "-" + medium;
-            const CliRun r = run("search --quiet --medium " + path(medium) + " --config " + config(m, 20) + " --out " + path(out));
+            const CliRun r =
+                run("search --quiet --medium " + path(medium) + " --config " + config(m, 20 / kShrink) + " --out " + path(out));
             ASSERT_EQ(r.code, 0) << r.err;
             const json b = best(out);
-            EXPECT_EQ(b["evaluations"].get<long>(), 20);
+            EXPECT_EQ(b["evaluations"].get<long>(), 20 / kShrink);
             ASSERT_EQ(b["medium"]["grains"].size(), start["grains"].size());
             EXPECT_EQ(b["medium"]["domain"], start["domain"]);
             for (std::size_t i = 0; i < start["grains"].size(); ++i) {
@@ -122,7 +132,7 @@ TEST_F(StructureSearch, EachMethodRunsOnEveryKindOfMedium) {
 TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
     for (const Method& m : methods()) {
         SCOPED_TRACE(m.name);
-        ASSERT_EQ(run(search(m.name, config(m, 30))).code, 0) << slurp(path("stderr"));
+        ASSERT_EQ(run(search(m.name, config(m, 30 / kShrink))).code, 0) << slurp(path("stderr"));
         const CliRun r = run("simulate --medium " + path(m.name + "/best.json") + " --replay");
         EXPECT_EQ(r.code, 0) << r.err;
         EXPECT_EQ(r.out.find("DIFFERENT"), std::string::npos) << r.out;
@@ -133,11 +143,13 @@ TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
 TEST_F(StructureSearch, KilledRunsResumeToTheUninterruptedResult) {
     for (const Method& m : methods()) {
         SCOPED_TRACE(m.name);
-        const std::string cfg = config(m, 80);
+        const long budget = 80 / kShrink;
+        const std::string cfg = config(m, budget);
         ASSERT_EQ(run(search(m.name + "-full", cfg)).code, 0) << slurp(path("stderr"));
         const std::string out = m.name + "-kill", ckpt = path(out + "/checkpoint.jsonl");
-        // Killed once 40 of the 80 evaluations are checkpointed (header line + records).
-        const CliRun killed = run_and_signal_when(search(out, cfg), [&] { return lines_in(ckpt) >= 41; }, SIGKILL);
+        // Killed once half the evaluations are checkpointed (header line + records).
+        const CliRun killed =
+            run_and_signal_when(search(out, cfg), [&] { return lines_in(ckpt) >= budget / 2 + 1; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
         ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
         ASSERT_EQ(run("search --quiet --out " + path(out) + " --resume").code, 0) << slurp(path("stderr"));

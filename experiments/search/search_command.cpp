@@ -201,7 +201,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
     auto f = std::make_shared<SearchFlags>();
     cmd->add_option("--config", f->config, "Search config JSON (droptort.search/1); flags override it");
     cmd->add_option("--medium", f->medium, "Starting medium JSON (default: the embedded medium, phi 0.7, r 0.05, seed 1)");
-    cmd->add_option("--optimizer", f->optimizer, "Optimizer name (droptort optimizers); default path-guided");
+    cmd->add_option("--optimizer", f->optimizer, "Optimizer name (droptort optimizers); default ramp-search");
     cmd->add_option("--evaluations", f->evaluations, "Evaluation budget (default 2000; none with a time budget alone)")->check(CLI::Range(1L, 1000000000L));
     cmd->add_option("--time", f->seconds, "Wall-time budget in seconds (0: none); with --evaluations whichever comes first")->check(CLI::Range(0.0, 1e7));
     cmd->add_option("--objective", f->objective, "single (the paper's, one start) or robust (default)");

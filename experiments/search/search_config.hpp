@@ -23,7 +23,7 @@ struct SearchConfig {
     nlohmann::json medium;        // null: the embedded default medium; a string: a file; an object: inline
     SimParams params;
     ObjectiveSettings objective;
-    std::string optimizer = "path-guided";  // the best measured (results/search/README.md)
+    std::string optimizer = "ramp-search";  // the best measured (results/search/README.md)
     nlohmann::json optimizer_settings = nlohmann::json::object();
     // The budget: whichever of evaluations and seconds comes first. A time budget alone
     // (seconds > 0, evaluations never given) means no evaluation limit: apply_budget_defaults.
