@@ -50,13 +50,13 @@ def main(root):
     groups = {}
     for r in rows:
         groups.setdefault((r["medium"], r["method"]), []).append(r)
-    lines = ["| medium | method | runs | held-out T, eps 1e-3 (median, best) | stuck | inlet T (median, best) | objective value (median) | evaluations (median) |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = ["| medium | method | runs | wall s (median) | held-out T, eps 1e-3 (median, best) | stuck | inlet T (median, best) | objective value (median) | evaluations (median) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for (medium, method), g in sorted(groups.items()):
         h = [r["heldout_1e-3"] for r in g]
         i = [r["heldout_inlet"] for r in g]
-        lines.append("| %s | %s | %d | %.3f, %.3f | %.0f%% | %.3f, %.3f | %.3f | %d |" % (
-            medium, method, len(g), statistics.median(h), max(h),
+        lines.append("| %s | %s | %d | %.0f | %.3f, %.3f | %.0f%% | %.3f, %.3f | %.3f | %d |" % (
+            medium, method, len(g), statistics.median([r["wall_seconds"] for r in g]), statistics.median(h), max(h),
             100 * statistics.median([r["stuck_1e-3"] for r in g]), statistics.median(i), max(i),
             statistics.median([r["value"] for r in g]), statistics.median([r["evaluations"] for r in g])))
     if failures:
