@@ -7,7 +7,8 @@
 add_library(droptort_experiments STATIC
   cli/cli.cpp cli/ctrl_c.cpp cli/generate_command.cpp cli/medium_options.cpp cli/progress_line.cpp
   cli/simulate_command.cpp cli/version.cpp
-  sweep/fits.cpp sweep/sweep.cpp sweep/sweep_command.cpp sweep/sweep_config.cpp
+  sweep/convergence.cpp sweep/fits.cpp sweep/sweep.cpp sweep/sweep_command.cpp sweep/sweep_config.cpp
+  sweep/variant_summary.cpp
   compare/compare.cpp compare/compare_checkpoint.cpp compare/compare_command.cpp compare/compare_config.cpp
   compare/statistics.cpp
   search/search_checkpoint.cpp search/search_command.cpp search/search_config.cpp

@@ -2,9 +2,11 @@ find_package(GTest REQUIRED)
 add_executable(droptort_tests
   test_free_fall.cpp test_collisions.cpp test_media.cpp test_union_area.cpp test_json.cpp
   test_determinism.cpp test_cli.cpp test_search.cpp test_search_cli.cpp test_fits.cpp test_sweep_cli.cpp
-  test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp)
+  test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp test_convergence.cpp
+  test_presets.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
-target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>")
+target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
+  DROPTORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # test_presets reads the committed presets
 add_dependencies(droptort_tests droptort)
 target_sources(droptort_tests PRIVATE test_hostile_inputs.cpp)
 if(DROPTORT_SANITIZE OR DROPTORT_FUZZ)

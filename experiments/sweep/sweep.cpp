@@ -45,8 +45,9 @@ std::vector<double> droplet_starts(std::uint64_t mseed, int n, double width) {
     return x;
 }
 
-MediumOutcome run_medium(const SweepConfig& c, int i, int j, double reference_area) {
+MediumOutcome run_medium(const SweepConfig& c, int v, int i, int j, double reference_area) {
     MediumOutcome out;
+    out.variant = v;
     out.porosity_index = i;
     out.medium = j;
     out.seed = medium_seed(c.seed, i, j);
@@ -61,7 +62,7 @@ MediumOutcome run_medium(const SweepConfig& c, int i, int j, double reference_ar
     out.grains = static_cast<int>(m.grains.size());
     SimOptions opt;
     opt.reference_area = reference_area;
-    const auto drops = simulate_droplets(m, c.params, droplet_starts(out.seed, c.droplets, m.domain.width), opt);
+    const auto drops = simulate_droplets(m, c.params_of(v), droplet_starts(out.seed, c.droplets, m.domain.width), opt);
     for (const DropletResult& d : drops)
         out.droplets.push_back({d.x0, d.tortuosity, d.path_length, d.sim_time, d.area_min, d.area_max, d.steps,
                                 static_cast<int>(d.touched_grains.size()), d.status});
@@ -73,8 +74,10 @@ nlohmann::json outcome_to_json(const MediumOutcome& m) {
     for (const DropletRow& r : m.droplets)
         d.push_back({to_string(r.status), r.x0, std::isfinite(r.tortuosity) ? nlohmann::json(r.tortuosity) : nlohmann::json(nullptr),
                      r.path_length, r.sim_time, r.area_min, r.area_max, r.steps, r.touched});
-    return {{"i", m.porosity_index}, {"j", m.medium},   {"seed", m.seed},    {"porosity", m.porosity},
-            {"nominal", m.nominal},  {"grains", m.grains}, {"droplets", d}};
+    nlohmann::json j = {{"i", m.porosity_index}, {"j", m.medium},   {"seed", m.seed},    {"porosity", m.porosity},
+                        {"nominal", m.nominal},  {"grains", m.grains}, {"droplets", d}};
+    if (m.variant != 0) j["v"] = m.variant;  // absent for the reference: old checkpoints read unchanged
+    return j;
 }
 
 namespace {
@@ -94,6 +97,7 @@ Status status_of(const nlohmann::json& v, const std::string& path) {
 MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
     MediumOutcome m;
+    o.get("v", m.variant);
     o.get("i", m.porosity_index);
     o.get("j", m.medium);
     o.get("seed", m.seed);
@@ -126,33 +130,38 @@ MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& wher
 
 std::vector<MediumOutcome> read_sweep_checkpoint(const SweepConfig& c, const std::filesystem::path& file) {
     std::vector<MediumOutcome> out;
-    std::vector<char> seen(c.porosities.size() * static_cast<std::size_t>(c.media), 0);
+    const std::size_t per_variant = c.porosities.size() * static_cast<std::size_t>(c.media);
+    std::vector<char> seen(per_variant * static_cast<std::size_t>(c.variant_count()), 0);
     const auto lines = read_json_lines_truncating(file);
     for (std::size_t n = 0; n < lines.size(); ++n) {
         const std::string where = file.string() + ":" + std::to_string(n + 1);
         MediumOutcome m = outcome_from_json(lines[n], where);
         // A hand-edited line must still be one of this config's tasks, once, complete.
+        if (m.variant < 0 || m.variant >= c.variant_count())
+            throw InputError(where + ".v", "must be a variant index in [0, " + std::to_string(c.variant_count() - 1) + "]");
         if (m.porosity_index < 0 || m.porosity_index >= static_cast<int>(c.porosities.size()))
             throw InputError(where + ".i", "must be a porosity index in [0, " + std::to_string(c.porosities.size() - 1) + "]");
         if (m.medium < 0 || m.medium >= c.media)
             throw InputError(where + ".j", "must be a medium index in [0, " + std::to_string(c.media - 1) + "]");
         if (static_cast<int>(m.droplets.size()) != c.droplets)
             throw InputError(where + ".droplets", "must hold the config's " + std::to_string(c.droplets) + " droplets");
-        char& s = seen[static_cast<std::size_t>(m.porosity_index) * static_cast<std::size_t>(c.media) +
+        char& s = seen[static_cast<std::size_t>(m.variant) * per_variant +
+                       static_cast<std::size_t>(m.porosity_index) * static_cast<std::size_t>(c.media) +
                        static_cast<std::size_t>(m.medium)];
-        if (s) throw InputError(where, "repeats medium (i " + std::to_string(m.porosity_index) + ", j " +
-                                           std::to_string(m.medium) + ")");
+        if (s) throw InputError(where, "repeats medium (" + (m.variant ? "v " + std::to_string(m.variant) + ", " : std::string()) +
+                                           "i " + std::to_string(m.porosity_index) + ", j " + std::to_string(m.medium) + ")");
         s = 1;
         out.push_back(std::move(m));
     }
     return out;
 }
 
-std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes) {
+std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes, int variant) {
     std::vector<PorosityRow> rows(c.porosities.size());
     std::vector<std::vector<double>> means(c.porosities.size());
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].target = c.porosities[i];
     for (const MediumOutcome& m : outcomes) {
+        if (m.variant != variant) continue;
         PorosityRow& r = rows[static_cast<std::size_t>(m.porosity_index)];
         r.media += 1;
         r.porosity += m.porosity;

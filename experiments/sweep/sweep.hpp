@@ -22,6 +22,7 @@ struct DropletRow {
 };
 
 struct MediumOutcome {
+    int variant = 0;  // 0: the reference params, v: SweepConfig::variants[v - 1]
     int porosity_index = 0, medium = 0;
     std::uint64_t seed = 0;
     double porosity = 0, nominal = 0;
@@ -36,14 +37,15 @@ struct MediumOutcome {
 std::uint64_t medium_seed(std::uint64_t seed, int porosity_index, int medium);
 // Random start x of each droplet, from the medium's seed (stream 1).
 std::vector<double> droplet_starts(std::uint64_t medium_seed, int n, double width);
-// Generates the medium of task (i, j) and simulates its droplets (reference_area: S0).
-MediumOutcome run_medium(const SweepConfig& c, int porosity_index, int medium, double reference_area);
+// Generates the medium of task (i, j) and simulates its droplets with the params of variant v
+// (reference_area: that variant's S0). The medium and the starts do not depend on v.
+MediumOutcome run_medium(const SweepConfig& c, int variant, int porosity_index, int medium, double reference_area);
 
 nlohmann::json outcome_to_json(const MediumOutcome& m);
 MediumOutcome outcome_from_json(const nlohmann::json& j, const std::string& where);
 // The media a killed sweep finished (DIR/checkpoint.jsonl, a torn last line cut off), each
-// checked against the config: an index outside it, a repeated medium or a wrong droplet
-// count is an InputError naming the line.
+// checked against the config: an index outside it (variant, porosity, medium), a repeated
+// medium or a wrong droplet count is an InputError naming the line.
 std::vector<MediumOutcome> read_sweep_checkpoint(const SweepConfig& c, const std::filesystem::path& file);
 
 struct PorosityRow {
@@ -53,6 +55,7 @@ struct PorosityRow {
     double mean_t = 0, se_t = 0;      // over media (each medium: mean T of its exited droplets)
 };
 
-std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes);
+// The rows of one variant (outcomes of other variants are skipped).
+std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes, int variant = 0);
 
 }  // namespace droptort

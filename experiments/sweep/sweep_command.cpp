@@ -1,6 +1,7 @@
 // droptort sweep: the paper's T(phi) protocol and figures from one config (DESIGN §3, §6).
 // Writes DIR/summary.json, fig4/{droplets,media}.csv, fig7/averages.csv, fig3/occupancy.png,
-// fig5/area.csv and sensitivity/paired.csv; resumes from DIR/checkpoint.jsonl.
+// fig5/area.csv and sensitivity/paired.csv, and with paired variants variants/{table,media,
+// richardson}.csv; resumes from DIR/checkpoint.jsonl.
 #include <tbb/parallel_for.h>
 
 #include <chrono>
@@ -22,6 +23,7 @@
 #include "experiments/output/render.hpp"
 #include "experiments/sweep/sweep.hpp"
 #include "experiments/sweep/sweep_config.hpp"
+#include "experiments/sweep/variant_summary.hpp"
 #include "experiments/cli/ctrl_c.hpp"
 
 namespace droptort {
@@ -209,18 +211,26 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         write_file(out / "config.json", cfg_text);
 
         const EquilibriumRing eq = equilibrium_ring(c.params);
-        const int np = static_cast<int>(c.porosities.size());
-        std::vector<char> done(static_cast<std::size_t>(np * c.media), 0);
-        for (const MediumOutcome& m : outcomes) done[static_cast<std::size_t>(m.porosity_index * c.media + m.medium)] = 1;
+        std::vector<double> s0;  // each variant's S0 (np, mass and springs change it)
+        for (int v = 0; v < c.variant_count(); ++v) s0.push_back(v == 0 ? eq.area : equilibrium_area(c.params_of(v)));
+        const int np = static_cast<int>(c.porosities.size()), nv = c.variant_count();
+        auto task = [&](int v, int i, int j) { return (v * np + i) * c.media + j; };
+        std::vector<char> done(static_cast<std::size_t>(nv * np * c.media), 0);
+        for (const MediumOutcome& m : outcomes) done[static_cast<std::size_t>(task(m.variant, m.porosity_index, m.medium))] = 1;
+        // Medium by medium, every porosity and variant of a medium together: an interrupted
+        // study holds complete pairs for the media it finished.
         std::vector<int> todo;
-        for (int t = 0; t < np * c.media; ++t)
-            if (!done[static_cast<std::size_t>(t)]) todo.push_back(t);
+        for (int j = 0; j < c.media; ++j)
+            for (int i = 0; i < np; ++i)
+                for (int v = 0; v < nv; ++v)
+                    if (!done[static_cast<std::size_t>(task(v, i, j))]) todo.push_back(task(v, i, j));
 
         std::FILE* ck = std::fopen(ckpt.c_str(), "ab");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
         std::mutex mu;
         const auto t0 = std::chrono::steady_clock::now();
-        long sims = 0, steps = 0;
+        long sims = 0;
+        double point_steps = 0;
         auto last = t0;
         const std::size_t before = outcomes.size();
         ProgressLine line = ProgressLine::for_stderr();
@@ -229,12 +239,13 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
             if (g_interrupted) return;
             const int t = todo[k];
-            MediumOutcome m = run_medium(c, t / c.media, t % c.media, eq.area);
+            const int v = t / (np * c.media), i = t / c.media % np;
+            MediumOutcome m = run_medium(c, v, i, t % c.media, s0[static_cast<std::size_t>(v)]);
             std::lock_guard<std::mutex> lock(mu);
             std::fputs((outcome_to_json(m).dump() + "\n").c_str(), ck);
             std::fflush(ck);  // a killed sweep loses at most the medium being written
             sims += static_cast<long>(m.droplets.size());
-            for (const DropletRow& d : m.droplets) steps += d.steps;
+            for (const DropletRow& d : m.droplets) point_steps += static_cast<double>(d.steps) * c.params_of(v).np;
             outcomes.push_back(std::move(m));
             const auto now = std::chrono::steady_clock::now();
             if (!global.quiet && (now - last > std::chrono::milliseconds(500) || outcomes.size() == done.size())) {
@@ -243,7 +254,7 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
                 const double per = el / static_cast<double>(outcomes.size() - before);
                 char buf[200];
                 std::snprintf(buf, sizeof buf, "sweep: %zu/%zu media, %.0f droplets/s, %.1f ns/point-step (all cores), ~%.0f s left",
-                              outcomes.size(), done.size(), sims / el, el * 1e9 / (static_cast<double>(steps) * c.params.np),
+                              outcomes.size(), done.size(), sims / el, el * 1e9 / point_steps,
                               per * static_cast<double>(done.size() - outcomes.size()));
                 line.update(buf, el);
             }
@@ -259,8 +270,13 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         }
         const double sweep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::sort(outcomes.begin(), outcomes.end(), [](const MediumOutcome& a, const MediumOutcome& b) {
-            return std::tie(a.porosity_index, a.medium) < std::tie(b.porosity_index, b.medium);
+            return std::tie(a.variant, a.porosity_index, a.medium) < std::tie(b.variant, b.porosity_index, b.medium);
         });
+        std::vector<MediumOutcome> all;  // every variant's; the figures below are the reference's
+        if (nv > 1) {
+            all = outcomes;
+            std::erase_if(outcomes, [](const MediumOutcome& m) { return m.variant != 0; });
+        }
 
         // Fig. 4: per-porosity means and the two fits.
         const auto rows = summarise(c, outcomes);
@@ -345,6 +361,13 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
             summary["bond"]["paper_traversal"] = {2.1, 1365};
         }
         if (c.sensitivity.media > 0) summary["sensitivity"] = sensitivity(c, out);
+        if (nv > 1) {
+            const VariantReport vr = summarise_variants(c, all);
+            write_file(out / "variants" / "table.csv", vr.table_csv);
+            write_file(out / "variants" / "media.csv", vr.media_csv);
+            if (!vr.richardson_csv.empty()) write_file(out / "variants" / "richardson.csv", vr.richardson_csv);
+            summary["variants"] = vr.summary;
+        }
         write_file(out / "summary.json", summary.dump(1) + "\n");
 
         if (!global.quiet) {
@@ -356,6 +379,27 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
                         pw.a, pw.se_a, pw.b, pw.se_b, pw.c, pw.se_c, pw.aic);
             std::printf("log law T = 1 - p ln phi: p = %.3f +- %.3f, AIC %.1f\n", lg.p, lg.se_p, lg.aic);
             std::printf("Bond number at equilibrium %.1f (paper 488)\n", rho_g_l2 / eq.tension);
+            if (nv > 1) {
+                std::printf("paired variants (same media and starts), difference from the reference +- SE over media:\n");
+                for (const auto& v : summary["variants"]["list"])
+                    for (const auto& r : v["per_porosity"])
+                        std::printf("  %-28s phi %.3f  T %.4f +- %.4f  diff %+.4f +- %.4f  stuck %.1f%%\n",
+                                    v["name"].get<std::string>().c_str(), r["target_porosity"].get<double>(),
+                                    r["mean_tortuosity"].is_null() ? NAN : r["mean_tortuosity"].get<double>(),
+                                    r["se_tortuosity"].is_null() ? NAN : r["se_tortuosity"].get<double>(),
+                                    r["difference"].is_null() ? NAN : r["difference"].get<double>(),
+                                    r["se_difference"].is_null() ? NAN : r["se_difference"].get<double>(),
+                                    r["stuck_fraction"].is_null() ? NAN : 100.0 * r["stuck_fraction"].get<double>());
+                if (!summary["variants"]["richardson"].is_null())
+                    for (const auto& r : summary["variants"]["richardson"])
+                        std::printf("  Richardson phi %.3f: order %.2f +- %.2f, limit %.4f +- %.4f (first order: %.4f +- %.4f)\n",
+                                    r["target_porosity"].get<double>(), r["order"].is_null() ? NAN : r["order"].get<double>(),
+                                    r["se_order"].is_null() ? NAN : r["se_order"].get<double>(),
+                                    r["limit"].is_null() ? NAN : r["limit"].get<double>(),
+                                    r["se_limit"].is_null() ? NAN : r["se_limit"].get<double>(),
+                                    r["limit_first_order"].is_null() ? NAN : r["limit_first_order"].get<double>(),
+                                    r["se_limit_first_order"].is_null() ? NAN : r["se_limit_first_order"].get<double>());
+            }
             std::printf("wrote %s/summary.json (sweep %.1f s)\n", out.string().c_str(), sweep_seconds);
         }
         return 0;

@@ -1,11 +1,14 @@
 #include "experiments/sweep/sweep_config.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <set>
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
 #include "core/media_generators.hpp"
+#include "experiments/output/file_io.hpp"
 
 namespace droptort {
 
@@ -32,7 +35,32 @@ void check_medium(double porosity, bool overlapping, const SweepConfig& c, const
     }
 }
 
+// "params" is an object of fields (missing ones keep base's) or the file name of a preset
+// (droptort.params/1, e.g. experiments/params/converged.json), relative to the config's folder.
+SimParams params_entry(const nlohmann::json& v, const SimParams& base, const std::string& field,
+                       const std::string& config_file) {
+    if (v.is_string()) {
+        std::filesystem::path f(v.get<std::string>());
+        if (f.is_relative()) f = std::filesystem::path(config_file).parent_path() / f;
+        return params_from_json(read_json_file(f.string(), field), base, field);
+    }
+    if (!v.is_object()) throw InputError(field, "must be an object of parameters or a preset file name");
+    return params_from_json(v, base, field);
+}
+
+bool safe_name(const std::string& n) {
+    if (n.empty() || n.size() > 64) return false;
+    for (char ch : n)
+        if (ch == ',' || ch == '"' || ch == '\n' || ch == '\r') return false;
+    return true;
+}
+
 }  // namespace
+
+const std::string& SweepConfig::name_of(int v) const {
+    static const std::string ref = kReferenceVariant;
+    return v == 0 ? ref : variants[static_cast<std::size_t>(v - 1)].name;
+}
 
 SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
@@ -49,16 +77,31 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
     o.get("radius_max", c.radius_max);
     o.get("seed", c.seed);
     o.get("averaging_chunk", c.averaging_chunk);
-    if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
+    if (const nlohmann::json* p = o.raw("params")) c.params = params_entry(*p, SimParams{}, o.path_of("params"), where);
+    if (const nlohmann::json* vs = o.raw("variants")) {
+        const std::string vp = o.path_of("variants");
+        if (!vs->is_array() || vs->size() > 64) throw InputError(vp, "must be an array of at most 64 variants");
+        std::set<std::string> names = {kReferenceVariant};
+        for (std::size_t k = 0; k < vs->size(); ++k) {
+            JsonObject vo((*vs)[k], vp + "[" + std::to_string(k) + "]");
+            SweepConfig::Variant v;
+            vo.get("name", v.name);
+            require(safe_name(v.name) && names.insert(v.name).second, vo.path_of("name"),
+                    "a unique name of 1 to 64 characters without comma, quote or newline, not \"reference\"");
+            v.params = params_entry(vo.need("params"), c.params, vo.path_of("params"), where);
+            vo.finish();
+            c.variants.push_back(std::move(v));
+        }
+    }
     require(c.media >= 1 && c.media <= 100000, o.path_of("media"), "an integer in [1, 100000]");
     require(c.droplets >= 1 && c.droplets <= 100000, o.path_of("droplets"), "an integer in [1, 100000]");
     require(c.radius > 0.0 && c.radius < 0.5, o.path_of("radius"), "in (0, 0.5)");
     require(c.radius_max == 0.0 || (c.radius_max >= c.radius && c.radius_max < 0.5), o.path_of("radius_max"),
             "0 or in [radius, 0.5)");
     require(c.averaging_chunk >= 1, o.path_of("averaging_chunk"), "an integer >= 1");
-    const double total = static_cast<double>(c.porosities.size()) * c.media * c.droplets;
+    const double total = static_cast<double>(c.porosities.size()) * c.media * c.droplets * c.variant_count();
     require(total <= kMaxSweepDroplets, o.path_of("droplets"),
-            "such that porosities x media x droplets is at most " + number_text(kMaxSweepDroplets) + " (got " +
+            "such that porosities x media x droplets x (1 + variants) is at most " + number_text(kMaxSweepDroplets) + " (got " +
                 number_text(total) + ")");
     for (std::size_t i = 0; i < c.porosities.size(); ++i)
         check_medium(c.porosities[i], true, c, o.path_of("porosities") + "[" + std::to_string(i) + "]");
@@ -115,7 +158,7 @@ SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& w
 }
 
 nlohmann::json sweep_config_to_json(const SweepConfig& c) {
-    return {{"schema", kSweepSchema},
+    nlohmann::json j = {{"schema", kSweepSchema},
             {"porosities", c.porosities},
             {"media", c.media},
             {"droplets", c.droplets},
@@ -132,6 +175,14 @@ nlohmann::json sweep_config_to_json(const SweepConfig& c) {
               {"droplets", c.sensitivity.droplets},
               {"dt", c.sensitivity.dt},
               {"path_sample_interval", c.sensitivity.path_sample_interval}}}};
+    // Written only when there are variants, so a config without them resolves as before
+    // (and resumes the sweeps it wrote).
+    if (!c.variants.empty()) {
+        nlohmann::json vs = nlohmann::json::array();
+        for (const SweepConfig::Variant& v : c.variants) vs.push_back({{"name", v.name}, {"params", params_to_json(v.params)}});
+        j["variants"] = vs;
+    }
+    return j;
 }
 
 }  // namespace droptort

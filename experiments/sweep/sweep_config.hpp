@@ -1,7 +1,8 @@
 #pragma once
 // A porosity sweep and the paper's figures as one config (droptort.sweep/1): T(phi) over
 // media and droplets (Fig. 4, 7), droplet occupancy (Fig. 3), the area change (Fig. 5) and
-// the sensitivity of T to the time step and the path-sampling interval.
+// the sensitivity of T to the time step and the path-sampling interval, and paired variants
+// (every medium again with other parameters, same media and starts: the convergence study).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,8 +48,23 @@ struct SweepConfig {
         std::vector<double> dt = {1e-5, 2e-5, 4e-5, 1e-4};
         std::vector<int> path_sample_interval = {1, 10, 100};
     } sensitivity;
+    // Paired variants: each is simulated on every medium of the sweep from the same droplet
+    // starts, so its T differs from the reference's only by its parameters; its params are
+    // the config's params with the variant's fields changed. Variant 0 is the reference.
+    struct Variant {
+        std::string name;
+        SimParams params;
+    };
+    std::vector<Variant> variants;
+    int variant_count() const { return 1 + static_cast<int>(variants.size()); }
+    const SimParams& params_of(int v) const { return v == 0 ? params : variants[static_cast<std::size_t>(v - 1)].params; }
+    const std::string& name_of(int v) const;
 };
 
+inline constexpr const char* kReferenceVariant = "reference";
+
+// 'where' is the config's file name: a params preset given as a file name ("params":
+// "preset.json", also in a variant) is read relative to the config's folder.
 SweepConfig sweep_config_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json sweep_config_to_json(const SweepConfig& c);
 
