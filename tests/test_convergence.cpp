@@ -20,9 +20,10 @@ std::vector<double> ladder(double h0, double ratio, int levels) {
 TEST(Convergence, RichardsonRecoversLimitAndOrderOfExactData) {
     for (double order : {0.5, 1.0, 1.7, 2.0})
         for (double ratio : {2.0, 3.0}) {
-            const std::vector<double> h = ladder(4e-5, ratio, 4);
+            // Step sizes in units where the error C h^p is far above rounding at every level.
+            const std::vector<double> h = ladder(0.2, ratio, 4);
             std::vector<double> t;
-            for (double x : h) t.push_back(1.523 - 80.0 * std::pow(x, order));
+            for (double x : h) t.push_back(1.523 - 0.5 * std::pow(x, order));
             const RichardsonEstimate e = richardson(h, t);
             EXPECT_NEAR(e.order, order, 1e-6) << order << " " << ratio;
             EXPECT_NEAR(e.limit, 1.523, 1e-9) << order << " " << ratio;
@@ -30,7 +31,7 @@ TEST(Convergence, RichardsonRecoversLimitAndOrderOfExactData) {
             // The first-order limit is exact only for first-order data, and otherwise lies
             // between the finest level and the limit (the error is monotone).
             if (order == 1.0) EXPECT_NEAR(e.limit_assumed, 1.523, 1e-9);
-            else EXPECT_GT(std::abs(e.limit_assumed - 1.523), 1e-9);
+            else EXPECT_GT(std::abs(e.limit_assumed - 1.523), 1e-6);
         }
 }
 

@@ -6,13 +6,17 @@ convergence-*.json and fig4-converged.json):
   DIR/variants.png    paired differences from the reference, ± SE over media, per variant
   DIR/fig4.png        Fig. 4 at the converged preset next to the default, with both fits
   DIR/convergence.csv every (run, variant, porosity): T ± SE and the paired differences
-Usage: plot_convergence.py DIR   (DIR holds dt/, variants/ and, if run, fig4/: sweep folders)"""
+  DIR/fig4_shifted.csv the committed default Fig. 4 (DIR/../summary.json) moved by the paired
+                      shift converged - default per porosity, and its fit
+Usage: plot_convergence.py DIR   (DIR holds the sweep folders dt/, fine/, variants/, fig4/:
+whichever exist)"""
 import csv
 import json
 import os
 import sys
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -34,25 +38,43 @@ def val(x):
     return float("nan") if x is None else x
 
 
-def dt_plot(run, out):
-    rich = run["variants"]["richardson"]
-    fig, axes = plt.subplots(1, len(rich), figsize=(3.2 * len(rich), 3.6), sharey=False)
-    for ax, r in zip(axes, rich):
-        lv = r["levels"]
-        dts = [l["dt"] * 1e5 for l in lv]
-        ax.errorbar(dts, [val(l["mean_t"]) for l in lv], yerr=[val(l["se_t_minus_limit_first_order"]) for l in lv],
-                    fmt="o-", color="k", ms=4, capsize=3, label="T(dt) ± SE of T − T₀ (paired)")
-        t1, s1 = val(r["limit_first_order"]), val(r["se_limit_first_order"])
-        ax.errorbar([0], [t1], yerr=[s1], fmt="s", color="b", capsize=3, label="T₀, first order")
-        if r["limit"] is not None:
-            ax.errorbar([0.02 * max(dts)], [r["limit"]], yerr=[val(r["se_limit"])], fmt="^", color="r", capsize=3,
-                        label=f"T₀, observed order {r['order']:.2f}")
-        ax.set_title(f"φ = {r['porosity']:.3f}")
+def dt_plot(runs, out):
+    """ΔT(dt) = T(dt) - T(2e-5) per porosity, paired on each run's media, with the Richardson
+    limits T0 - T(2e-5) at dt = 0; one marker per run (different media sets)."""
+    ladders = [(n, r) for n, r in runs if r["variants"]["richardson"]]
+    phis = [x["target_porosity"] for x in ladders[0][1]["variants"]["richardson"]]
+    fig, axes = plt.subplots(1, len(phis), figsize=(3.3 * len(phis), 3.8), sharey=True)
+    styles = {"dt": ("k", "o"), "fine": ("tab:green", "D"), "variants": ("tab:purple", "v")}
+    for k, (name, run) in enumerate(ladders):
+        colour, marker = styles.get(name, ("0.4", "x"))
+        by_name = {v["name"]: v for v in run["variants"]["list"]}
+        media = run["config"]["media"]
+        for ax, r in zip(axes, run["variants"]["richardson"]):
+            i = phis.index(r["target_porosity"])
+            lv = r["levels"]
+            ref = next(l for l in lv if l["variant"] == "reference")
+            xs, ys, es = [], [], []
+            for l in lv:
+                p = by_name[l["variant"]]["per_porosity"][i]
+                xs.append(l["dt"] * 1e5 * (1 + 0.02 * k))
+                ys.append(val(p["difference"]))
+                es.append(val(p["se_difference"]))
+            ax.errorbar(xs, ys, yerr=es, fmt=marker + "-", color=colour, ms=4, capsize=2, lw=1,
+                        label=f"{name}: {media} media, paired ± SE")
+            ax.errorbar([-0.05 - 0.1 * k], [val(r["limit_first_order"]) - ref["mean_t"]],
+                        yerr=[val(ref["se_t_minus_limit_first_order"])], fmt="s", mfc="none", color=colour,
+                        capsize=2, label=f"{name}: T₀ first order (finest two)")
+            if r["limit"] is not None and r["se_limit"] is not None and r["se_limit"] < 0.05:
+                ax.errorbar([-0.35 - 0.1 * k], [r["limit"] - ref["mean_t"]], yerr=[val(ref["se_t_minus_limit"])],
+                            fmt="^", mfc="none", color=colour, capsize=2,
+                            label=f"{name}: T₀ at observed order")
+            ax.set_title(f"φ = {r['porosity']:.3f}", fontsize=9)
+    for ax in axes:
+        ax.axhline(0, color="0.7", lw=0.8)
         ax.set_xlabel("dt / 1e-5")
-        ax.set_xlim(left=-0.2)
-    axes[0].set_ylabel("mean T over media")
-    axes[0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("T against the time step (same media and starts at every dt)", fontsize=10)
+    axes[0].set_ylabel("T(dt) − T(dt = 2e-5)")
+    axes[-1].legend(fontsize=6, loc="lower right")
+    fig.suptitle("T against the time step (each run: same media and starts at every dt)", fontsize=10)
     save(fig, os.path.join(out, "dt.png"))
 
 
@@ -107,6 +129,54 @@ def fig4_plot(run, out):
     save(fig, os.path.join(out, "fig4.png"))
 
 
+def fit_power_law(phi, t):
+    """T = a - c phi^b by Gauss-Newton from the paper's values (unweighted, as the sweep's fit);
+    returns (a, b, c) and their SEs from s^2 (J^T J)^-1."""
+    phi, t = np.asarray(phi), np.asarray(t)
+    x = np.array([1.58, 3.87, 0.58])
+    for _ in range(200):
+        a, b, c = x
+        r = t - (a - c * phi ** b)
+        jac = np.column_stack([np.ones_like(phi), -c * phi ** b * np.log(phi), -phi ** b])
+        step, *_ = np.linalg.lstsq(jac, r, rcond=None)
+        x = x + step
+        if np.max(np.abs(step)) < 1e-12:
+            break
+    a, b, c = x
+    r = t - (a - c * phi ** b)
+    jac = np.column_stack([np.ones_like(phi), -c * phi ** b * np.log(phi), -phi ** b])
+    cov = (r @ r) / (len(t) - 3) * np.linalg.inv(jac.T @ jac)
+    return x, np.sqrt(np.diag(cov))
+
+
+def shifted_fig4(fig4_run, full_summary, out):
+    """The committed default Fig. 4 (results/summary.json, 200 media x 200 droplets) moved by the
+    paired shift converged - default of each porosity (fig4 run: same media and starts), and its fit.
+    The shift's SE is over the fig4 run's media; the sum's SE adds the two in quadrature."""
+    default = next(v for v in fig4_run["variants"]["list"] if v["name"] == "default")
+    rows, phi, t = [], [], []
+    for full, p in zip(full_summary["per_porosity"], default["per_porosity"]):
+        assert abs(full["target_porosity"] - p["target_porosity"]) < 1e-12
+        shift, se_shift = -p["difference"], p["se_difference"]  # difference = default - converged
+        est = full["mean_tortuosity"] + shift
+        rows.append([full["target_porosity"], full["porosity"], full["mean_tortuosity"], full["se_tortuosity"],
+                     shift, se_shift, est, (full["se_tortuosity"] ** 2 + se_shift ** 2) ** 0.5])
+        phi.append(full["porosity"])
+        t.append(est)
+    x, se = fit_power_law(phi, t)
+    tmp = os.path.join(out, "fig4_shifted.csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["target_porosity", "porosity", "t_default_200x200", "se_default", "shift_converged_minus_default",
+                    "se_shift", "t_converged_estimate", "se_estimate"])
+        w.writerows(rows)
+        w.writerow([])
+        w.writerow(["fit of t_converged_estimate: a, b, c", *x])
+        w.writerow(["SE", *se])
+    os.replace(tmp, os.path.join(out, "fig4_shifted.csv"))
+    return x, se
+
+
 def table(runs, out):
     tmp = os.path.join(out, "convergence.csv.tmp")
     with open(tmp, "w", newline="") as f:
@@ -128,14 +198,20 @@ def table(runs, out):
 
 def main():
     out = sys.argv[1]
-    runs = [(n, s) for n in ("dt", "variants", "fig4") if (s := summary(os.path.join(out, n))) and "variants" in s]
+    runs = [(n, s) for n in ("dt", "fine", "variants", "fig4") if (s := summary(os.path.join(out, n))) and "variants" in s]
     table(runs, out)
     named = dict(runs)
-    if "dt" in named and named["dt"]["variants"]["richardson"]:
-        dt_plot(named["dt"], out)
+    ladders = [(n, s) for n, s in runs if n != "fig4" and s["variants"]["richardson"]]
+    if ladders:
+        dt_plot(ladders, out)
     variants_plot([(n, s) for n, s in runs if n != "fig4"], out)
     if "fig4" in named:
         fig4_plot(named["fig4"], out)
+        full = os.path.join(out, "..", "summary.json")  # the committed 200 x 200 default Fig. 4
+        if os.path.exists(full):
+            x, se = shifted_fig4(named["fig4"], json.load(open(full)), out)
+            print(f"default 200x200 Fig. 4 + paired shift: a = {x[0]:.4f} +- {se[0]:.4f}, "
+                  f"b = {x[1]:.3f} +- {se[1]:.3f}, c = {x[2]:.4f} +- {se[2]:.4f}")
 
 
 if __name__ == "__main__":
