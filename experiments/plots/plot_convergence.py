@@ -107,13 +107,13 @@ def variants_plot(runs, out):
     save(fig, os.path.join(out, "variants.png"))
 
 
-def fig4_plot(run, out):
+def fig4_plot(run, out, shifted=None):
     vs = run["variants"]["list"]
     fig, ax = plt.subplots(figsize=(6.6, 4.8))
     xs = [0.33 + i * (0.99 - 0.33) / 200 for i in range(201)]
     for v, colour in zip(vs, ["b", "k"]):
         per = [p for p in v["per_porosity"] if p["mean_tortuosity"] is not None]
-        label = f"{v['name']} (dt = {v['params']['dt']:g})"
+        label = f"{'converged preset' if v['name'] == 'reference' else v['name']} (dt = {v['params']['dt']:g})"
         ax.errorbar([p["porosity"] for p in per], [p["mean_tortuosity"] for p in per],
                     yerr=[val(p["se_tortuosity"]) for p in per], fmt="o", color=colour, ms=4, capsize=3,
                     label=label + ", mean ± SE")
@@ -121,6 +121,10 @@ def fig4_plot(run, out):
         if f and f["converged"]:
             ax.plot(xs, [f["a"] - f["c"] * x ** f["b"] for x in xs], "-", color=colour, lw=1,
                     label=f"fit: a={f['a']:.3f}, b={f['b']:.2f}, c={f['c']:.3f}")
+    if shifted is not None:
+        a, b, c = shifted
+        ax.plot(xs, [a - c * x ** b for x in xs], ":", color="b", lw=1.5,
+                label=f"results/ default 200×200 + paired shift: a={a:.3f}, b={b:.2f}, c={c:.3f}")
     ax.plot(xs, [1.58 - 0.58 * x ** 3.87 for x in xs], "r--", label="paper: a=1.58, b=3.87, c=0.58")
     ax.set_xlabel("porosity φ (measured)")
     ax.set_ylabel("droplet tortuosity T")
@@ -206,12 +210,13 @@ def main():
         dt_plot(ladders, out)
     variants_plot([(n, s) for n, s in runs if n != "fig4"], out)
     if "fig4" in named:
-        fig4_plot(named["fig4"], out)
         full = os.path.join(out, "..", "summary.json")  # the committed 200 x 200 default Fig. 4
+        x = None
         if os.path.exists(full):
             x, se = shifted_fig4(named["fig4"], json.load(open(full)), out)
             print(f"default 200x200 Fig. 4 + paired shift: a = {x[0]:.4f} +- {se[0]:.4f}, "
                   f"b = {x[1]:.3f} +- {se[1]:.3f}, c = {x[2]:.4f} +- {se[2]:.4f}")
+        fig4_plot(named["fig4"], out, x)
 
 
 if __name__ == "__main__":
