@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The convergence study of results/convergence/ (issue 15): scripts/convergence.sh [OUT]
-#   default OUT: results/convergence. Four sweeps with paired variants, each resumable (rerun
+#   default OUT: results/convergence. Five sweeps with paired variants, each resumable (rerun
 #   the same command after an interruption: finished media are kept in OUT/*/checkpoint.jsonl),
 #   then the plots and the combined table. Files too large to commit are removed afterwards
 #   (checkpoint.jsonl, fig4/droplets.csv); the command regenerates them bit for bit.
@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 out="${1:-results/convergence}"
 bash scripts/build.sh release droptort
 exe=build/release/experiments/droptort
-for run in dt:convergence-dt variants:convergence-variants fine:convergence-fine-dt fig4:fig4-converged; do
+for run in dt:convergence-dt variants:convergence-variants fine:convergence-fine-dt fig4-dt2.5e-6:fig4-dt2.5e-6 \
+           fig4:fig4-converged; do
     name="${run%%:*}"
     start=$SECONDS
     "$exe" sweep --config "experiments/configs/${run#*:}.json" --out "$out/$name"

@@ -8,8 +8,8 @@ convergence-*.json and fig4-converged.json):
   DIR/convergence.csv every (run, variant, porosity): T ± SE and the paired differences
   DIR/fig4_shifted.csv the committed default Fig. 4 (DIR/../summary.json) moved by the paired
                       shift converged - default per porosity, and its fit
-Usage: plot_convergence.py DIR   (DIR holds the sweep folders dt/, fine/, variants/, fig4/:
-whichever exist)"""
+Usage: plot_convergence.py DIR   (DIR holds the sweep folders dt/, fine/, variants/,
+fig4-dt2.5e-6/, fig4/: whichever exist)"""
 import csv
 import json
 import os
@@ -73,7 +73,7 @@ def dt_plot(runs, out):
         ax.axhline(0, color="0.7", lw=0.8)
         ax.set_xlabel("dt / 1e-5")
     axes[0].set_ylabel("T(dt) − T(dt = 2e-5)")
-    axes[-1].legend(fontsize=6, loc="lower right")
+    axes[-1].legend(fontsize=6, loc="upper right")
     fig.suptitle("T against the time step (each run: same media and starts at every dt)", fontsize=10)
     save(fig, os.path.join(out, "dt.png"))
 
@@ -202,13 +202,14 @@ def table(runs, out):
 
 def main():
     out = sys.argv[1]
-    runs = [(n, s) for n in ("dt", "fine", "variants", "fig4") if (s := summary(os.path.join(out, n))) and "variants" in s]
+    runs = [(n, s) for n in ("dt", "fine", "variants", "fig4-dt2.5e-6", "fig4")
+            if (s := summary(os.path.join(out, n))) and "variants" in s]
     table(runs, out)
     named = dict(runs)
-    ladders = [(n, s) for n, s in runs if n != "fig4" and s["variants"]["richardson"]]
+    ladders = [(n, s) for n, s in runs if not n.startswith("fig4") and s["variants"]["richardson"]]
     if ladders:
         dt_plot(ladders, out)
-    variants_plot([(n, s) for n, s in runs if n != "fig4"], out)
+    variants_plot([(n, s) for n, s in runs if not n.startswith("fig4")], out)
     if "fig4" in named:
         full = os.path.join(out, "..", "summary.json")  # the committed 200 x 200 default Fig. 4
         x = None
