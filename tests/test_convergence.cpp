@@ -28,10 +28,17 @@ TEST(Convergence, RichardsonRecoversLimitAndOrderOfExactData) {
             EXPECT_NEAR(e.order, order, 1e-6) << order << " " << ratio;
             EXPECT_NEAR(e.limit, 1.523, 1e-9) << order << " " << ratio;
             EXPECT_EQ(e.ratio, ratio);
-            // The first-order limit is exact only for first-order data, and otherwise lies
-            // between the finest level and the limit (the error is monotone).
-            if (order == 1.0) EXPECT_NEAR(e.limit_assumed, 1.523, 1e-9);
-            else EXPECT_GT(std::abs(e.limit_assumed - 1.523), 1e-6);
+            // The first-order limit is exact only for first-order data: T rises towards the
+            // limit here, so it falls short of it for p < 1 (between the finest level and the
+            // limit) and overshoots it for p > 1.
+            if (order == 1.0) {
+                EXPECT_NEAR(e.limit_assumed, 1.523, 1e-9);
+            } else if (order < 1.0) {
+                EXPECT_LT(e.limit_assumed, 1.523 - 1e-6);
+                EXPECT_GT(e.limit_assumed, t.back());
+            } else {
+                EXPECT_GT(e.limit_assumed, 1.523 + 1e-6);
+            }
         }
 }
 
@@ -52,7 +59,8 @@ TEST(Convergence, RichardsonRejectsLaddersWithoutOneRatio) {
     const double rising[] = {1e-5, 2e-5, 4e-5};
     EXPECT_THROW(richardson(uneven, t), std::invalid_argument);
     EXPECT_THROW(richardson(rising, t), std::invalid_argument);
-    EXPECT_THROW(richardson(std::span<const double>(uneven, 1), std::span<const double>(t, 1)), std::invalid_argument);
+    EXPECT_THROW(richardson(std::span<const double>(uneven, 1), std::span<const double>(t, 1)),
+                 std::invalid_argument);
 }
 
 TEST(Convergence, BootstrapKeepsMediaPairedAcrossLevels) {
@@ -66,12 +74,15 @@ TEST(Convergence, BootstrapKeepsMediaPairedAcrossLevels) {
     for (double& u : offset) u = rng.uniform(-0.1, 0.1);
     std::vector<std::vector<double>> v(h.size(), std::vector<double>(media));
     for (std::size_t l = 0; l < h.size(); ++l)
-        for (int j = 0; j < media; ++j) v[l][static_cast<std::size_t>(j)] = 1.5 - 3.0 * h[l] + offset[static_cast<std::size_t>(j)];
+        for (int j = 0; j < media; ++j)
+            v[l][static_cast<std::size_t>(j)] =
+                1.5 - 3.0 * h[l] + offset[static_cast<std::size_t>(j)];
     v[2][7] = NAN;  // a medium without exits at one level leaves every level
     const RichardsonWithErrors r = richardson_bootstrap(h, v, 1.0, 300, 9);
     EXPECT_EQ(r.media, media - 1);
     double mean_offset = 0;
-    for (int j = 0; j < media; ++j) mean_offset += j == 7 ? 0.0 : offset[static_cast<std::size_t>(j)];
+    for (int j = 0; j < media; ++j)
+        mean_offset += j == 7 ? 0.0 : offset[static_cast<std::size_t>(j)];
     mean_offset /= media - 1;
     EXPECT_NEAR(r.estimate.order, 1.0, 1e-6);
     EXPECT_NEAR(r.estimate.limit, 1.5 + mean_offset, 1e-9);
@@ -96,7 +107,9 @@ TEST(Convergence, BootstrapErrorsCoverNoisyData) {
     std::vector<std::vector<double>> v(h.size(), std::vector<double>(media));
     for (std::size_t l = 0; l < h.size(); ++l)
         for (int j = 0; j < media; ++j)
-            v[l][static_cast<std::size_t>(j)] = 1.4 - 2000.0 * h[l] + offset[static_cast<std::size_t>(j)] + rng.uniform(-0.02, 0.02);
+            v[l][static_cast<std::size_t>(j)] = 1.4 - 2000.0 * h[l] +
+                                                offset[static_cast<std::size_t>(j)] +
+                                                rng.uniform(-0.02, 0.02);
     double mean_offset = 0;
     for (double u : offset) mean_offset += u;
     mean_offset /= media;
@@ -115,7 +128,9 @@ TEST(Convergence, PairedDifferenceSkipsIncompletePairs) {
     EXPECT_EQ(d.pairs, 3);
     EXPECT_NEAR(d.mean, (0.5 + 0.1 + 0.4) / 3, 1e-12);
     // sample SD of {0.5, 0.1, 0.4} / sqrt(3)
-    const double m = 1.0 / 3, sd = std::sqrt(((0.5 - m) * (0.5 - m) + (0.1 - m) * (0.1 - m) + (0.4 - m) * (0.4 - m)) / 2);
+    const double m = 1.0 / 3,
+                 sd = std::sqrt(
+                     ((0.5 - m) * (0.5 - m) + (0.1 - m) * (0.1 - m) + (0.4 - m) * (0.4 - m)) / 2);
     EXPECT_NEAR(d.se, sd / std::sqrt(3.0), 1e-12);
     const double one_a[] = {1.0}, one_b[] = {2.0};
     EXPECT_TRUE(std::isnan(paired_difference(one_a, one_b).se));

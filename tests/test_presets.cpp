@@ -55,7 +55,9 @@ TEST(Presets, ConvergedPresetDiffersFromTheDefaultOnlyInItsStep) {
 TEST(Presets, EverySweepConfigLoadsAndTheConvergedOneUsesThePreset) {
     for (const auto& e : fs::directory_iterator(kSource / "experiments" / "configs")) {
         const std::string name = e.path().filename().string();
-        if (name.rfind("fig4-", 0) == 0 || name.rfind("convergence-", 0) == 0) EXPECT_NO_THROW(sweep(name)) << name;
+        if (name.rfind("fig4-", 0) == 0 || name.rfind("convergence-", 0) == 0) {
+            EXPECT_NO_THROW(sweep(name)) << name;
+        }
     }
     // Fig. 4 at the converged preset, the default paired with it on the same media and starts.
     const SweepConfig c = sweep("fig4-converged.json");
@@ -65,10 +67,12 @@ TEST(Presets, EverySweepConfigLoadsAndTheConvergedOneUsesThePreset) {
 }
 
 TEST(Presets, AParamsFileIsReadRelativeToTheConfigAndItsErrorsNameIt) {
-    const fs::path dir = fs::temp_directory_path() / ("droptort_presets_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("droptort_presets_" + std::to_string(::getpid()));
     fs::create_directories(dir / "sub");
     {
-        std::ofstream((dir / "sub" / "p.json").string()) << R"({"dt": 1e-5, "constraint_passes": 7})";
+        std::ofstream((dir / "sub" / "p.json").string())
+            << R"({"dt": 1e-5, "constraint_passes": 7})";
         std::ofstream((dir / "bad.json").string()) << R"({"constraint_passes": 500})";
     }
     const nlohmann::json j = {{"params", "sub/p.json"},
@@ -77,10 +81,13 @@ TEST(Presets, AParamsFileIsReadRelativeToTheConfigAndItsErrorsNameIt) {
         sweep_config_from_json(j, (dir / "c.json").string());
         ADD_FAILURE() << "a preset with 500 passes was accepted";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("variants[0].params.constraint_passes"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("variants[0].params.constraint_passes"),
+                  std::string::npos)
+            << e.what();
         EXPECT_NE(std::string(e.what()).find("[0, 100]"), std::string::npos) << e.what();
     }
-    const SweepConfig c = sweep_config_from_json({{"params", "sub/p.json"}}, (dir / "c.json").string());
+    const SweepConfig c =
+        sweep_config_from_json({{"params", "sub/p.json"}}, (dir / "c.json").string());
     EXPECT_EQ(c.params.dt, 1e-5);
     EXPECT_EQ(c.params.constraint_passes, 7);
     EXPECT_EQ(c.params.np, SimParams{}.np);  // fields the preset leaves out keep the defaults

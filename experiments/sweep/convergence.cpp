@@ -22,7 +22,8 @@ double sd_of(const std::vector<double>& v) {
 }  // namespace
 
 PairedDifference paired_difference(std::span<const double> a, std::span<const double> b) {
-    if (a.size() != b.size()) throw std::invalid_argument("paired_difference: a and b differ in length");
+    if (a.size() != b.size())
+        throw std::invalid_argument("paired_difference: a and b differ in length");
     std::vector<double> d;
     for (std::size_t k = 0; k < a.size(); ++k)
         if (std::isfinite(a[k]) && std::isfinite(b[k])) d.push_back(b[k] - a[k]);
@@ -45,14 +46,17 @@ double richardson_limit(double t_fine, double t_coarse, double ratio, double ord
     return t_fine + (t_fine - t_coarse) / (std::pow(ratio, order) - 1.0);
 }
 
-RichardsonEstimate richardson(std::span<const double> h, std::span<const double> t, double assumed_order) {
-    if (h.size() != t.size() || h.size() < 2) throw std::invalid_argument("richardson: needs >= 2 levels of (h, T)");
+RichardsonEstimate richardson(std::span<const double> h, std::span<const double> t,
+                              double assumed_order) {
+    if (h.size() != t.size() || h.size() < 2)
+        throw std::invalid_argument("richardson: needs >= 2 levels of (h, T)");
     const double ratio = h[0] / h[1];
     if (!(ratio > 1.0)) throw std::invalid_argument("richardson: h must decrease");
     for (std::size_t k = 1; k < h.size(); ++k)
         if (std::abs(h[k - 1] / h[k] - ratio) > 1e-9 * ratio)
             throw std::invalid_argument("richardson: h must have one ratio between levels");
-    if (!(assumed_order > 0.0)) throw std::invalid_argument("richardson: assumed order must be > 0");
+    if (!(assumed_order > 0.0))
+        throw std::invalid_argument("richardson: assumed order must be > 0");
     RichardsonEstimate e;
     e.ratio = ratio;
     e.assumed_order = assumed_order;
@@ -61,13 +65,18 @@ RichardsonEstimate richardson(std::span<const double> h, std::span<const double>
     e.order = n >= 3 ? observed_order(t[n - 1], t[n - 2], t[n - 3], ratio) : NAN;
     // An order near 0 puts the limit at infinity: it is reported as NaN rather than as a
     // number dominated by noise.
-    e.limit = std::isfinite(e.order) && e.order > 1e-3 ? richardson_limit(t[n - 1], t[n - 2], ratio, e.order) : NAN;
+    e.limit = std::isfinite(e.order) && e.order > 1e-3
+                  ? richardson_limit(t[n - 1], t[n - 2], ratio, e.order)
+                  : NAN;
     return e;
 }
 
-RichardsonWithErrors richardson_bootstrap(std::span<const double> h, const std::vector<std::vector<double>>& values,
-                                          double assumed_order, int replicates, std::uint64_t seed) {
-    if (values.size() != h.size()) throw std::invalid_argument("richardson_bootstrap: one row of values per level");
+RichardsonWithErrors richardson_bootstrap(std::span<const double> h,
+                                          const std::vector<std::vector<double>>& values,
+                                          double assumed_order, int replicates,
+                                          std::uint64_t seed) {
+    if (values.size() != h.size())
+        throw std::invalid_argument("richardson_bootstrap: one row of values per level");
     const std::size_t levels = h.size();
     std::vector<std::size_t> common;
     for (std::size_t j = 0; j < (levels ? values[0].size() : 0); ++j) {

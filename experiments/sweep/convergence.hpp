@@ -36,7 +36,8 @@ struct RichardsonEstimate {
 };
 // Throws std::invalid_argument unless h is strictly decreasing with one ratio (relative
 // tolerance 1e-9) and has at least 3 levels (2 give only limit_assumed: order is NaN).
-RichardsonEstimate richardson(std::span<const double> h, std::span<const double> t, double assumed_order = 1.0);
+RichardsonEstimate richardson(std::span<const double> h, std::span<const double> t,
+                              double assumed_order = 1.0);
 
 // The same estimate with standard errors by the bootstrap over media: values[level][medium]
 // are per-medium means (NaN: no exits); a medium enters only if it is finite at every level,
@@ -45,12 +46,14 @@ struct RichardsonWithErrors {
     RichardsonEstimate estimate;
     std::vector<double> level_mean, level_se;  // per level, over the common media
     int media = 0;                             // common media
-    double se_order = 0, se_limit = 0, se_limit_assumed = 0;  // bootstrap SDs over finite replicates
-    double undefined_order_fraction = 0;       // replicates where no order was observable
+    double se_order = 0, se_limit = 0,
+           se_limit_assumed = 0;          // bootstrap SDs over finite replicates
+    double undefined_order_fraction = 0;  // replicates where no order was observable
     // SE of (level mean - limit) per level: how far each step size is from dt -> 0
     std::vector<double> se_minus_limit, se_minus_limit_assumed;
 };
-RichardsonWithErrors richardson_bootstrap(std::span<const double> h, const std::vector<std::vector<double>>& values,
+RichardsonWithErrors richardson_bootstrap(std::span<const double> h,
+                                          const std::vector<std::vector<double>>& values,
                                           double assumed_order, int replicates, std::uint64_t seed);
 
 }  // namespace droptort

@@ -14,14 +14,18 @@ namespace droptort {
 
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 // CSV cells: the shortest text that reads back exactly (0.9, not 0.90000000000000002); nan
 // where a value is undefined.
 struct Cell {
     double v;
 };
-std::ostream& operator<<(std::ostream& s, Cell c) { return s << (std::isfinite(c.v) ? number_text(c.v) : std::string("nan")); }
+std::ostream& operator<<(std::ostream& s, Cell c) {
+    return s << (std::isfinite(c.v) ? number_text(c.v) : std::string("nan"));
+}
 
 double sd_over(const std::vector<double>& v) {
     if (v.size() < 2) return NAN;
@@ -37,18 +41,23 @@ struct Index {
     const SweepConfig& c;
     std::vector<const MediumOutcome*> at;
     Index(const SweepConfig& cfg, const std::vector<MediumOutcome>& outs)
-        : c(cfg), at(static_cast<std::size_t>(cfg.variant_count()) * cfg.porosities.size() * cfg.media, nullptr) {
+        : c(cfg),
+          at(static_cast<std::size_t>(cfg.variant_count()) * cfg.porosities.size() * cfg.media,
+             nullptr) {
         for (const MediumOutcome& m : outs) at[key(m.variant, m.porosity_index, m.medium)] = &m;
     }
     std::size_t key(int v, int i, int j) const {
-        return (static_cast<std::size_t>(v) * c.porosities.size() + static_cast<std::size_t>(i)) * c.media + j;
+        return (static_cast<std::size_t>(v) * c.porosities.size() + static_cast<std::size_t>(i)) *
+                   c.media +
+               j;
     }
     const MediumOutcome* get(int v, int i, int j) const { return at[key(v, i, j)]; }
     // Per-medium mean T of variant v at porosity i (NaN: no exit, or missing).
     std::vector<double> means(int v, int i) const {
         std::vector<double> out(static_cast<std::size_t>(c.media), NAN);
         for (int j = 0; j < c.media; ++j)
-            if (const MediumOutcome* m = get(v, i, j)) out[static_cast<std::size_t>(j)] = m->mean_t();
+            if (const MediumOutcome* m = get(v, i, j))
+                out[static_cast<std::size_t>(j)] = m->mean_t();
         return out;
     }
 };
@@ -61,7 +70,7 @@ nlohmann::json without_dt(const SimParams& p) {
 }
 
 struct BothExited {
-    PairedDifference diff;   // per medium: mean over its droplets that exited in both
+    PairedDifference diff;  // per medium: mean over its droplets that exited in both
     long pairs = 0, only_reference = 0, only_variant = 0;
 };
 
@@ -77,7 +86,8 @@ BothExited both_exited(const Index& ix, int v, int i) {
         double s = 0;
         int n = 0;
         for (std::size_t k = 0; k < ref->droplets.size() && k < var->droplets.size(); ++k) {
-            const bool er = ref->droplets[k].status == Status::exited, ev = var->droplets[k].status == Status::exited;
+            const bool er = ref->droplets[k].status == Status::exited,
+                       ev = var->droplets[k].status == Status::exited;
             r.only_reference += er && !ev;
             r.only_variant += ev && !er;
             if (er && ev) {
@@ -126,13 +136,20 @@ PowerLawFit fit_finite(const std::vector<double>& phi, const std::vector<double>
 }
 
 nlohmann::json fit_json(const PowerLawFit& f) {
-    return {{"a", f.a}, {"b", f.b}, {"c", f.c}, {"se_a", num(f.se_a)}, {"se_b", num(f.se_b)},
-            {"se_c", num(f.se_c)}, {"rss", f.rss}, {"converged", f.converged}};
+    return {{"a", f.a},
+            {"b", f.b},
+            {"c", f.c},
+            {"se_a", num(f.se_a)},
+            {"se_b", num(f.se_b)},
+            {"se_c", num(f.se_c)},
+            {"rss", f.rss},
+            {"converged", f.converged}};
 }
 
 }  // namespace
 
-VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes, int replicates) {
+VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes,
+                                 int replicates) {
     VariantReport rep;
     const Index ix(c, outcomes);
     const int nv = c.variant_count(), ni = static_cast<int>(c.porosities.size());
@@ -142,12 +159,16 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
     for (const PorosityRow& r : rows[0]) phi.push_back(r.porosity);
 
     std::ostringstream media;
-    media << "variant,target_porosity,medium,medium_seed,porosity,droplets,exited,stuck,failed,mean_tortuosity,mean_steps\n";
+    media << "variant,target_porosity,medium,medium_seed,porosity,droplets,exited,stuck,failed,"
+             "mean_tortuosity,mean_steps\n";
     std::ostringstream table;
-    table << "variant,target_porosity,porosity,media,media_with_exits,droplets,exited,stuck,failed,stuck_fraction,"
-             "mean_t,se_t,paired_media,difference,se_difference,both_exited_pairs,both_exited_media,"
-             "difference_both_exited,se_difference_both_exited,exited_only_in_reference,exited_only_in_variant,"
-             "mean_steps\n";
+    table
+        << "variant,target_porosity,porosity,media,media_with_exits,droplets,exited,stuck,failed,"
+           "stuck_fraction,"
+           "mean_t,se_t,paired_media,difference,se_difference,both_exited_pairs,both_exited_media,"
+           "difference_both_exited,se_difference_both_exited,exited_only_in_reference,exited_only_"
+           "in_variant,"
+           "mean_steps\n";
 
     // Bootstrap picks shared by every variant, so fit differences stay paired.
     RandomStream rng(c.seed, 0xf17);
@@ -169,7 +190,8 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
         std::vector<double> t;
         for (const PorosityRow& r : rows[0]) t.push_back(r.mean_t);
         ref_fit = fit_finite(phi, t);
-        for (const auto& rp : picks) ref_boot.push_back(fit_finite(phi, resampled_means(means[0], rp)));
+        for (const auto& rp : picks)
+            ref_boot.push_back(fit_finite(phi, resampled_means(means[0], rp)));
     }
 
     nlohmann::json list = nlohmann::json::array();
@@ -190,34 +212,54 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
                         failed += d.status == Status::failed;
                     }
                     steps += ms;
-                    media << c.name_of(v) << ',' << Cell{c.porosities[static_cast<std::size_t>(i)]} << ',' << j << ','
-                          << m->seed << ',' << Cell{m->porosity} << ',' << m->droplets.size() << ',' << m->exited() << ','
-                          << stuck << ',' << failed << ',' << Cell{m->mean_t()} << ','
-                          << Cell{static_cast<double>(ms) / static_cast<double>(m->droplets.size())} << '\n';
+                    media << c.name_of(v) << ',' << Cell{c.porosities[static_cast<std::size_t>(i)]}
+                          << ',' << j << ',' << m->seed << ',' << Cell{m->porosity} << ','
+                          << m->droplets.size() << ',' << m->exited() << ',' << stuck << ','
+                          << failed << ',' << Cell{m->mean_t()} << ','
+                          << Cell{static_cast<double>(ms) / static_cast<double>(m->droplets.size())}
+                          << '\n';
                 }
             point_steps += static_cast<double>(steps) * p.np;
-            const PairedDifference d = paired_difference(means[0][static_cast<std::size_t>(i)],
-                                                         means[static_cast<std::size_t>(v)][static_cast<std::size_t>(i)]);
+            const PairedDifference d =
+                paired_difference(means[0][static_cast<std::size_t>(i)],
+                                  means[static_cast<std::size_t>(v)][static_cast<std::size_t>(i)]);
             const BothExited b = both_exited(ix, v, i);
-            const double mean_steps = r.droplets ? static_cast<double>(steps) / static_cast<double>(r.droplets) : NAN;
-            const double stuck_fraction = r.droplets ? static_cast<double>(r.stuck) / static_cast<double>(r.droplets) : NAN;
-            per.push_back({{"target_porosity", r.target}, {"porosity", r.porosity}, {"media", r.media},
-                           {"media_with_exits", r.media_with_exits}, {"droplets", r.droplets}, {"exited", r.exited},
-                           {"stuck", r.stuck}, {"failed", r.failed}, {"stuck_fraction", num(stuck_fraction)},
-                           {"mean_tortuosity", num(r.mean_t)}, {"se_tortuosity", num(r.se_t)},
-                           {"paired_media", d.pairs}, {"difference", num(d.mean)}, {"se_difference", num(d.se)},
-                           {"both_exited_pairs", b.pairs}, {"both_exited_media", b.diff.pairs},
-                           {"difference_both_exited", num(b.diff.mean)}, {"se_difference_both_exited", num(b.diff.se)},
-                           {"exited_only_in_reference", b.only_reference}, {"exited_only_in_variant", b.only_variant},
+            const double mean_steps =
+                r.droplets ? static_cast<double>(steps) / static_cast<double>(r.droplets) : NAN;
+            const double stuck_fraction =
+                r.droplets ? static_cast<double>(r.stuck) / static_cast<double>(r.droplets) : NAN;
+            per.push_back({{"target_porosity", r.target},
+                           {"porosity", r.porosity},
+                           {"media", r.media},
+                           {"media_with_exits", r.media_with_exits},
+                           {"droplets", r.droplets},
+                           {"exited", r.exited},
+                           {"stuck", r.stuck},
+                           {"failed", r.failed},
+                           {"stuck_fraction", num(stuck_fraction)},
+                           {"mean_tortuosity", num(r.mean_t)},
+                           {"se_tortuosity", num(r.se_t)},
+                           {"paired_media", d.pairs},
+                           {"difference", num(d.mean)},
+                           {"se_difference", num(d.se)},
+                           {"both_exited_pairs", b.pairs},
+                           {"both_exited_media", b.diff.pairs},
+                           {"difference_both_exited", num(b.diff.mean)},
+                           {"se_difference_both_exited", num(b.diff.se)},
+                           {"exited_only_in_reference", b.only_reference},
+                           {"exited_only_in_variant", b.only_variant},
                            {"mean_steps", num(mean_steps)}});
-            table << c.name_of(v) << ',' << Cell{r.target} << ',' << Cell{r.porosity} << ',' << r.media << ','
-                  << r.media_with_exits << ',' << r.droplets << ',' << r.exited << ',' << r.stuck << ',' << r.failed << ','
-                  << Cell{stuck_fraction} << ',' << Cell{r.mean_t} << ',' << Cell{r.se_t} << ',' << d.pairs << ','
-                  << Cell{d.mean} << ',' << Cell{d.se} << ',' << b.pairs << ',' << b.diff.pairs << ',' << Cell{b.diff.mean}
-                  << ',' << Cell{b.diff.se} << ',' << b.only_reference << ',' << b.only_variant << ',' << Cell{mean_steps}
-                  << '\n';
+            table << c.name_of(v) << ',' << Cell{r.target} << ',' << Cell{r.porosity} << ','
+                  << r.media << ',' << r.media_with_exits << ',' << r.droplets << ',' << r.exited
+                  << ',' << r.stuck << ',' << r.failed << ',' << Cell{stuck_fraction} << ','
+                  << Cell{r.mean_t} << ',' << Cell{r.se_t} << ',' << d.pairs << ',' << Cell{d.mean}
+                  << ',' << Cell{d.se} << ',' << b.pairs << ',' << b.diff.pairs << ','
+                  << Cell{b.diff.mean} << ',' << Cell{b.diff.se} << ',' << b.only_reference << ','
+                  << b.only_variant << ',' << Cell{mean_steps} << '\n';
         }
-        nlohmann::json vj = {{"name", c.name_of(v)}, {"params", params_to_json(p)}, {"per_porosity", per},
+        nlohmann::json vj = {{"name", c.name_of(v)},
+                             {"params", params_to_json(p)},
+                             {"per_porosity", per},
                              {"point_steps", point_steps}};
         if (fit) {
             std::vector<double> t;
@@ -225,16 +267,20 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
             const PowerLawFit f = fit_finite(phi, t);
             std::vector<double> da, db, dc;
             for (std::size_t k = 0; k < picks.size(); ++k) {
-                const PowerLawFit fb = v == 0 ? ref_boot[k] : fit_finite(phi, resampled_means(means[static_cast<std::size_t>(v)], picks[k]));
+                const PowerLawFit fb =
+                    v == 0 ? ref_boot[k]
+                           : fit_finite(phi, resampled_means(means[static_cast<std::size_t>(v)],
+                                                             picks[k]));
                 if (!fb.converged || !ref_boot[k].converged) continue;
                 da.push_back(fb.a - ref_boot[k].a);
                 db.push_back(fb.b - ref_boot[k].b);
                 dc.push_back(fb.c - ref_boot[k].c);
             }
             vj["power_law"] = fit_json(f);
-            vj["power_law_difference"] = {{"a", f.a - ref_fit.a}, {"b", f.b - ref_fit.b}, {"c", f.c - ref_fit.c},
-                                          {"se_a", num(sd_over(da))}, {"se_b", num(sd_over(db))},
-                                          {"se_c", num(sd_over(dc))}, {"replicates", da.size()}};
+            vj["power_law_difference"] = {{"a", f.a - ref_fit.a},     {"b", f.b - ref_fit.b},
+                                          {"c", f.c - ref_fit.c},     {"se_a", num(sd_over(da))},
+                                          {"se_b", num(sd_over(db))}, {"se_c", num(sd_over(dc))},
+                                          {"replicates", da.size()}};
         }
         list.push_back(vj);
     }
@@ -246,8 +292,10 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
         if (without_dt(c.params_of(v)) == base) ladder.emplace(c.params_of(v).dt, v);
     nlohmann::json rich = nullptr;
     std::ostringstream rc;
-    rc << "target_porosity,variant,dt,media,mean_t,se_t,t_minus_limit,se_t_minus_limit,t_minus_limit_first_order,"
-          "se_t_minus_limit_first_order,order,se_order,limit,se_limit,limit_first_order,se_limit_first_order,"
+    rc << "target_porosity,variant,dt,media,mean_t,se_t,t_minus_limit,se_t_minus_limit,t_minus_"
+          "limit_first_order,"
+          "se_t_minus_limit_first_order,order,se_order,limit,se_limit,limit_first_order,se_limit_"
+          "first_order,"
           "undefined_order_fraction\n";
     bool one_ratio = ladder.size() >= 3;
     std::vector<double> h;
@@ -262,38 +310,55 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
         rich = nlohmann::json::array();
         for (int i = 0; i < ni; ++i) {
             std::vector<std::vector<double>> vals;
-            for (int v : vs) vals.push_back(means[static_cast<std::size_t>(v)][static_cast<std::size_t>(i)]);
-            const RichardsonWithErrors r = richardson_bootstrap(h, vals, 1.0, replicates, c.seed + static_cast<std::uint64_t>(i));
+            for (int v : vs)
+                vals.push_back(means[static_cast<std::size_t>(v)][static_cast<std::size_t>(i)]);
+            const RichardsonWithErrors r = richardson_bootstrap(
+                h, vals, 1.0, replicates, c.seed + static_cast<std::uint64_t>(i));
             nlohmann::json levels = nlohmann::json::array();
             for (std::size_t l = 0; l < h.size(); ++l) {
-                const double ml = r.level_mean[l] - r.estimate.limit, ma = r.level_mean[l] - r.estimate.limit_assumed;
-                levels.push_back({{"variant", c.name_of(vs[l])}, {"dt", h[l]}, {"mean_t", num(r.level_mean[l])},
-                                  {"se_t", num(r.level_se[l])}, {"t_minus_limit", num(ml)},
-                                  {"se_t_minus_limit", num(r.se_minus_limit[l])}, {"t_minus_limit_first_order", num(ma)},
-                                  {"se_t_minus_limit_first_order", num(r.se_minus_limit_assumed[l])}});
-                rc << Cell{c.porosities[static_cast<std::size_t>(i)]} << ',' << c.name_of(vs[l]) << ',' << Cell{h[l]} << ','
-                   << r.media << ',' << Cell{r.level_mean[l]} << ',' << Cell{r.level_se[l]} << ',' << Cell{ml} << ','
-                   << Cell{r.se_minus_limit[l]} << ',' << Cell{ma} << ',' << Cell{r.se_minus_limit_assumed[l]} << ','
-                   << Cell{r.estimate.order} << ',' << Cell{r.se_order} << ',' << Cell{r.estimate.limit} << ','
-                   << Cell{r.se_limit} << ',' << Cell{r.estimate.limit_assumed} << ',' << Cell{r.se_limit_assumed} << ','
+                const double ml = r.level_mean[l] - r.estimate.limit,
+                             ma = r.level_mean[l] - r.estimate.limit_assumed;
+                levels.push_back(
+                    {{"variant", c.name_of(vs[l])},
+                     {"dt", h[l]},
+                     {"mean_t", num(r.level_mean[l])},
+                     {"se_t", num(r.level_se[l])},
+                     {"t_minus_limit", num(ml)},
+                     {"se_t_minus_limit", num(r.se_minus_limit[l])},
+                     {"t_minus_limit_first_order", num(ma)},
+                     {"se_t_minus_limit_first_order", num(r.se_minus_limit_assumed[l])}});
+                rc << Cell{c.porosities[static_cast<std::size_t>(i)]} << ',' << c.name_of(vs[l])
+                   << ',' << Cell{h[l]} << ',' << r.media << ',' << Cell{r.level_mean[l]} << ','
+                   << Cell{r.level_se[l]} << ',' << Cell{ml} << ',' << Cell{r.se_minus_limit[l]}
+                   << ',' << Cell{ma} << ',' << Cell{r.se_minus_limit_assumed[l]} << ','
+                   << Cell{r.estimate.order} << ',' << Cell{r.se_order} << ','
+                   << Cell{r.estimate.limit} << ',' << Cell{r.se_limit} << ','
+                   << Cell{r.estimate.limit_assumed} << ',' << Cell{r.se_limit_assumed} << ','
                    << Cell{r.undefined_order_fraction} << '\n';
             }
-            rich.push_back({{"target_porosity", c.porosities[static_cast<std::size_t>(i)]}, {"porosity", phi[static_cast<std::size_t>(i)]},
-                            {"media", r.media}, {"ratio", r.estimate.ratio},
-                            {"order", num(r.estimate.order)}, {"se_order", num(r.se_order)},
-                            {"limit", num(r.estimate.limit)}, {"se_limit", num(r.se_limit)},
+            rich.push_back({{"target_porosity", c.porosities[static_cast<std::size_t>(i)]},
+                            {"porosity", phi[static_cast<std::size_t>(i)]},
+                            {"media", r.media},
+                            {"ratio", r.estimate.ratio},
+                            {"order", num(r.estimate.order)},
+                            {"se_order", num(r.se_order)},
+                            {"limit", num(r.estimate.limit)},
+                            {"se_limit", num(r.se_limit)},
                             {"limit_first_order", num(r.estimate.limit_assumed)},
                             {"se_limit_first_order", num(r.se_limit_assumed)},
-                            {"undefined_order_fraction", r.undefined_order_fraction}, {"levels", levels}});
+                            {"undefined_order_fraction", r.undefined_order_fraction},
+                            {"levels", levels}});
         }
     }
-    rep.summary = {{"reference", kReferenceVariant},
-                   {"pairing", "same media and droplet starts in every variant; difference = mean over media of "
-                               "(variant's per-medium mean T - reference's), each over its own exited droplets, "
-                               "SE over media; difference_both_exited: only droplets that exited in both"},
-                   {"bootstrap_replicates", replicates},
-                   {"list", list},
-                   {"richardson", rich}};
+    rep.summary = {
+        {"reference", kReferenceVariant},
+        {"pairing",
+         "same media and droplet starts in every variant; difference = mean over media of "
+         "(variant's per-medium mean T - reference's), each over its own exited droplets, "
+         "SE over media; difference_both_exited: only droplets that exited in both"},
+        {"bootstrap_replicates", replicates},
+        {"list", list},
+        {"richardson", rich}};
     rep.table_csv = table.str();
     rep.media_csv = media.str();
     rep.richardson_csv = one_ratio ? rc.str() : std::string();

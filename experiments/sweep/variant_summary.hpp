@@ -12,10 +12,10 @@
 namespace droptort {
 
 struct VariantReport {
-    nlohmann::json summary;  // summary.json's "variants"
-    std::string table_csv;   // variants/table.csv: one row per (variant, porosity)
+    nlohmann::json summary;      // summary.json's "variants"
+    std::string table_csv;       // variants/table.csv: one row per (variant, porosity)
     std::string richardson_csv;  // variants/richardson.csv: one row per (porosity, dt level)
-    std::string media_csv;   // variants/media.csv: one row per (variant, medium)
+    std::string media_csv;       // variants/media.csv: one row per (variant, medium)
 };
 
 // outcomes: every variant's media, complete. bootstrap_replicates: resamples of media for the
