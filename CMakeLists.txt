@@ -57,6 +57,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# MPI (experiments/mpi/): compiled in when found; the binary still runs without mpirun exactly
+# as without MPI. Only MPI's C API is used (no deprecated C++ bindings).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+option(DROPTORT_MPI "Distribute sweeps, comparisons and searches over MPI ranks" ${MPI_CXX_FOUND})
 
 # Git hash for provenance in written files.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -4,6 +4,7 @@
 #   compare/  droptort compare: optimizer comparisons, their checkpoint and statistics
 #   search/   droptort search: its config, checkpoint and resume
 #   output/   files and pictures: atomic writes, best.json, Cairo rendering, archives, IOHprofiler
+#   mpi/      the work of sweep, compare and search spread over MPI ranks (when built with MPI)
 add_library(droptort_experiments STATIC
   cli/cli.cpp cli/ctrl_c.cpp cli/generate_command.cpp cli/medium_options.cpp cli/progress_line.cpp
   cli/simulate_command.cpp cli/version.cpp
@@ -11,11 +12,16 @@ add_library(droptort_experiments STATIC
   compare/compare.cpp compare/compare_checkpoint.cpp compare/compare_command.cpp compare/compare_config.cpp
   compare/statistics.cpp
   search/search_checkpoint.cpp search/search_command.cpp search/search_config.cpp
-  output/archive_output.cpp output/best_file.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp)
+  output/archive_output.cpp output/best_file.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp
+  mpi/candidates_over_ranks.cpp mpi/mpi_session.cpp mpi/work_farm.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
 target_compile_definitions(droptort_experiments PRIVATE
   DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
+if(DROPTORT_MPI)
+  target_link_libraries(droptort_experiments PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(droptort_experiments PRIVATE DROPTORT_MPI=1)
+endif()
 
 add_executable(droptort cli/main.cpp)
 target_link_libraries(droptort PRIVATE droptort_experiments)

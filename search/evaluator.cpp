@@ -51,6 +51,7 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
         if (r.stream == stream) mine.push_back(r);
     c.set_replay(std::move(mine));
     c.checkpoint_ = checkpoint_;
+    c.farm_ = farm_;
     return c;
 }
 
@@ -177,10 +178,20 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         }
     }
     std::vector<Evaluation> fresh(n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-            if (!served[i]) fresh[i] = objective_.evaluate(batch[i]);
-    });
+    if (farm_) {
+        std::vector<const std::vector<double>*> todo;
+        for (std::size_t i = 0; i < n; ++i)
+            if (!served[i]) todo.push_back(&batch[i]);
+        std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo);
+        if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
+        for (std::size_t i = 0, k = 0; i < n; ++i)
+            if (!served[i]) fresh[i] = std::move(done[k++]);
+    } else {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                if (!served[i]) fresh[i] = objective_.evaluate(batch[i]);
+        });
+    }
     const double wall = elapsed();
     for (std::size_t i = 0; i < n; ++i) {
         const Evaluation& e = served[i] ? served[i]->e : fresh[i];

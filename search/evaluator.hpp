@@ -13,6 +13,7 @@
 
 #include "objectives/objective.hpp"
 #include "search/budget.hpp"
+#include "search/candidate_farm.hpp"
 #include "search/eval_record.hpp"
 
 namespace droptort {
@@ -62,6 +63,9 @@ public:
     // Records of an earlier run of the same search: served in place of simulations, each
     // checked against the candidate's hash. Records of other streams go to children.
     void set_replay(std::vector<EvalRecord> records);
+    // Batches are simulated by 'farm' (not owned; children inherit it) instead of this
+    // process's threads; nullptr (the default): TBB threads here.
+    void set_farm(CandidateFarm* farm) { farm_ = farm; }
 
     // An evaluator for multi-start run 'stream' (>= 1) with its own share of evaluations,
     // sharing the objective, clock and cancellation. Its records stay with it until absorb().
@@ -98,6 +102,7 @@ private:
     std::unique_ptr<std::FILE, FileCloser> spilled_;  // a child's records until absorbed
     long spilled_count_ = 0;
     std::optional<Evaluation> start_;
+    CandidateFarm* farm_ = nullptr;
 };
 
 }  // namespace droptort

@@ -14,6 +14,18 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(droptort_tests DISCOVERY_TIMEOUT 60)
 
+# droptort under mpirun, in the release suite only: the sanitizer build adds several minutes
+# to CI for the same protocol code, and LSan reports libmpi's, PMIx's and hwloc's allocations
+# that live until exit (they are not ours to free).
+if(DROPTORT_MPI AND NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ AND MPIEXEC_EXECUTABLE)
+  add_executable(droptort_mpi_tests test_mpi.cpp)
+  target_link_libraries(droptort_mpi_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(droptort_mpi_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
+                             DROPTORT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(droptort_mpi_tests droptort)
+  gtest_discover_tests(droptort_mpi_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 add_executable(droptort_alloc_tests test_allocations.cpp)
 target_link_libraries(droptort_alloc_tests PRIVATE droptort_core GTest::gtest_main)
 gtest_discover_tests(droptort_alloc_tests DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,7 @@
 
 #include "core/input_error.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/mpi/mpi_session.hpp"
 
 namespace droptort {
 
@@ -51,6 +52,8 @@ int run_cli(const std::vector<std::string>& args, CliErrors errors) {
     try {
         for (const auto& [name, run] : commands)
             if (app.got_subcommand(name)) return run();
+    } catch (const QuietExit& e) {
+        return e.code;  // another rank failed and printed why
     } catch (const InputError& e) {
         if (errors == CliErrors::raise) throw;
         std::fprintf(stderr, "droptort: error: %s\n", e.what());

@@ -23,6 +23,8 @@
 #include "experiments/output/file_io.hpp"
 #include "experiments/output/ioh_output.hpp"
 #include "experiments/cli/progress_line.hpp"
+#include "experiments/mpi/mpi_session.hpp"
+#include "experiments/mpi/work_farm.hpp"
 
 namespace droptort {
 
@@ -57,14 +59,28 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
     return [f, &global]() {
         const fs::path out(f->out);
         const fs::path saved = out / "config.json", ckpt = out / "checkpoint.jsonl";
+        // Every rank reads the config (and builds the instances); rank 0 alone checks the
+        // folder, reads the checkpoint and writes.
+        CompareConfig c;
+        std::vector<Medium> instances;
+        std::vector<RunKey> keys;
+        std::vector<RunResult> results;
+        std::vector<char> done;
+        std::vector<RunKey> todo;
+        CompareCheckpoint saved_runs;
+        mpi_agree([&] {
         if (f->config.empty() && !f->resume)
             throw InputError("--config", "is required (or --resume to continue --out)");
         if (f->resume && !fs::exists(saved))
             throw InputError("--resume",
                              "no comparison to resume in '" + out.string() + "' (no config.json)");
         const std::string source = f->config.empty() ? saved.string() : f->config;
-        const CompareConfig c = compare_config_from_json(
+        c = compare_config_from_json(
             read_json_file(source, f->config.empty() ? "--resume" : "--config"), source);
+        c.params.validate();
+        instances = compare_instances(c);
+        keys = compare_runs(c);
+        if (!mpi_root()) return;
         const std::string cfg_text = compare_config_to_json(c).dump(1) + "\n";
         const bool resuming = fs::exists(ckpt);
         if (resuming && (!fs::exists(saved) || read_text_file(saved.string(), "--out") != cfg_text))
@@ -80,19 +96,15 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         if (ec)
             throw InputError("--out",
                              "cannot create folder '" + out.string() + "': " + ec.message());
-        c.params.validate();
-
-        const std::vector<Medium> instances = compare_instances(c);
         for (std::size_t i = 0; i < instances.size(); ++i)
             write_file(out / "instances" / ("instance-" + std::to_string(i) + ".json"),
                        medium_to_json(instances[i]).dump(1) + "\n");
         write_file(saved, cfg_text);
 
         // Finished runs from the checkpoint (a torn last line is dropped).
-        const std::vector<RunKey> keys = compare_runs(c);
-        CompareCheckpoint saved_runs = read_compare_checkpoint(ckpt, keys.size());
-        std::vector<RunResult> results(keys.size());
-        std::vector<char> done(keys.size(), 0);
+        saved_runs = read_compare_checkpoint(ckpt, keys.size());
+        results.resize(keys.size());
+        done.assign(keys.size(), 0);
         for (std::size_t i = 0; i < keys.size(); ++i)
             if (saved_runs.runs[i]) {
                 const std::size_t levels = c.held_out.epsilons.size() + (c.held_out.inlet ? 1 : 0);
@@ -103,9 +115,26 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                 done[i] = 1;
                 results[i] = std::move(*saved_runs.runs[i]);
             }
-        std::vector<RunKey> todo;
         for (const RunKey& k : keys)
             if (!done[static_cast<std::size_t>(k.run)]) todo.push_back(k);
+        });
+
+        // MPI: a unit is a run id, its result the run's checkpoint line; every rank reports
+        // its evaluations for the progress line.
+        Progress progress;
+        std::unique_ptr<WorkFarm> farm;
+        if (mpi_distributed()) {
+            farm = std::make_unique<WorkFarm>(
+                [&](const std::string& unit) {
+                    const RunKey& k = keys.at(static_cast<std::size_t>(std::stoul(unit)));
+                    return run_to_json(c, k, run_compare_one(c, instances, k, &progress)).dump();
+                },
+                &progress.evaluations);
+            if (!mpi_root()) {
+                farm->serve();
+                return 0;
+            }
+        }
         const long finished_before = static_cast<long>(keys.size() - todo.size());
         if (!global.quiet && finished_before > 0)
             std::fprintf(stderr, "compare: resuming, %ld/%zu runs done\n", finished_before,
@@ -119,7 +148,6 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         }
 
         const std::atomic<bool>& g_interrupted = install_ctrl_c();
-        Progress progress;
         std::atomic<long> runs_done{finished_before};
         std::atomic<bool> finished{false};
         const auto t0 = std::chrono::steady_clock::now();
@@ -133,7 +161,7 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                 last = finished;
                 const double el =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                const long n = progress.evaluations.load();
+                const long n = progress.evaluations.load() + (farm ? farm->remote_progress() : 0);
                 const double left =
                     n > 0 ? el * static_cast<double>(total_evals - n) / static_cast<double>(n)
                           : 0.0;
@@ -149,6 +177,27 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::mutex mu;
         std::exception_ptr failure;
         std::atomic<bool> failed{false};
+        auto record = [&](RunResult r, const std::string& json_line) {
+            std::lock_guard<std::mutex> lock(mu);
+            std::fputs((json_line + "\n").c_str(), ck);
+            std::fflush(ck);  // a killed comparison loses at most the run being written
+            done[static_cast<std::size_t>(r.run)] = 1;
+            results[static_cast<std::size_t>(r.run)] = std::move(r);
+            ++runs_done;
+        };
+        if (farm) {
+            std::vector<std::string> units;
+            for (const RunKey& k : todo) units.push_back(std::to_string(k.run));
+            try {
+                farm->run(
+                    units,
+                    [&](std::size_t, std::string line) { record(run_from_json(nlohmann::json::parse(line), "a rank's run"), line); },
+                    [&] { return g_interrupted.load(); });
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            report_traffic(farm->traffic(), global.quiet, "compare");
+        } else
         tbb::parallel_for(std::size_t{0}, todo.size(), std::size_t{1}, [&](std::size_t i) {
             if (g_interrupted || failed) return;  // Ctrl-C: start nothing new, finish what runs
             // Isolated: while this run waits inside its own parallel loops, its thread must
@@ -165,16 +214,12 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                 failed = true;
                 return;
             }
-            const std::string line = run_to_json(c, todo[i], r).dump() + "\n";
-            std::lock_guard<std::mutex> lock(mu);
-            std::fputs(line.c_str(), ck);
-            std::fflush(ck);  // a killed comparison loses at most the run being written
-            results[static_cast<std::size_t>(r.run)] = std::move(r);
-            done[static_cast<std::size_t>(todo[i].run)] = 1;
-            ++runs_done;
+            const std::string line = run_to_json(c, todo[i], r).dump();
+            record(std::move(r), line);
         });
         finished = true;
         progress_thread.join();
+        farm.reset();  // the other ranks are done
         signal(SIGINT, SIG_DFL);
         std::fclose(ck);
         if (failure) std::rethrow_exception(failure);

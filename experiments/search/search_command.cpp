@@ -20,6 +20,8 @@
 #include "experiments/cli/ctrl_c.hpp"
 #include "experiments/output/file_io.hpp"
 #include "experiments/cli/progress_line.hpp"
+#include "experiments/mpi/candidates_over_ranks.hpp"
+#include "experiments/mpi/mpi_session.hpp"
 #include "experiments/output/render.hpp"
 #include "experiments/search/search_checkpoint.hpp"
 #include "experiments/search/search_config.hpp"
@@ -214,33 +216,48 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_flag("--resume", f->resume, "Continue the search saved in --out (its own flags may be repeated with the saved values)");
     return [f, &global]() {
         const fs::path out(f->out);
-        SearchConfig c = resolve_config(*f, out);
-        const Medium start = resolve_medium(c);
-        if (start.grains.empty()) throw InputError("medium", "has no grains to move");
-        c.params.validate();
-        auto optimizer = make_optimizer(c.optimizer, c.optimizer_settings);
-        c.encoding.validate(static_cast<int>(start.grains.size()));
-
-        std::error_code ec;
-        fs::create_directories(out, ec);
-        if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
         const fs::path ckpt = out / "checkpoint.jsonl";
-        if (!f->resume && fs::exists(ckpt))
-            throw InputError("--out", "'" + out.string() + "' already holds a search: use --resume or another --out");
+        // Every rank resolves the config and medium (and so builds the same objective); rank 0
+        // alone checks the folder, reads the checkpoint and writes.
+        SearchConfig c;
+        Medium start;
+        std::unique_ptr<Optimizer> optimizer;
         std::vector<EvalRecord> replay;
-        if (f->resume) replay = read_search_checkpoint(ckpt);
-        {
+        mpi_agree([&] {
+            c = resolve_config(*f, out);
+            start = resolve_medium(c);
+            if (start.grains.empty()) throw InputError("medium", "has no grains to move");
+            c.params.validate();
+            optimizer = make_optimizer(c.optimizer, c.optimizer_settings);
+            c.encoding.validate(static_cast<int>(start.grains.size()));
+            if (!mpi_root()) return;
+
+            std::error_code ec;
+            fs::create_directories(out, ec);
+            if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
+            if (!f->resume && fs::exists(ckpt))
+                throw InputError("--out", "'" + out.string() + "' already holds a search: use --resume or another --out");
+            if (f->resume) replay = read_search_checkpoint(ckpt);
             PendingFile cfg(out / "config.json");
             nlohmann::json cj = search_config_to_json(c);
             if (cj["medium"].is_null()) cj["medium"] = medium_to_json(start);  // self-contained
             cfg.write(cj.dump(1) + "\n");
             cfg.commit();
-        }
+        });
 
         // The space searched: every grain, the grains near the start's paths, or an encoding.
         const SearchObjective space(start, c.params, c.objective, c.seed, c.restrict_distance, c.encoding);
         const TortuosityObjective& full = space.full();
         const Objective& objective = space.objective();
+        // MPI: the evaluator's batches go to every rank, candidate by candidate.
+        std::unique_ptr<CandidatesOverRanks> ranks;
+        if (mpi_distributed()) {
+            ranks = std::make_unique<CandidatesOverRanks>(objective);
+            if (!mpi_root()) {
+                ranks->serve();
+                return 0;
+            }
+        }
 
         Progress progress;
         Budget budget;
@@ -257,6 +274,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         Evaluator ev(objective, budget, replay.empty() ? 0.0 : replay.back().wall);
         const long replayed = static_cast<long>(replay.size());
         ev.set_replay(std::move(replay));
+        ev.set_farm(ranks.get());
 
         const bool need_header = !fs::exists(ckpt) || fs::file_size(ckpt) == 0 || !f->resume;
         std::FILE* ck = std::fopen(ckpt.c_str(), f->resume ? "ab" : "wb");
@@ -306,6 +324,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         }
         done = true;
         progress_thread.join();
+        if (ranks) {
+            report_traffic(ranks->traffic(), global.quiet, "search");
+            ranks.reset();  // the other ranks are done: rank 0 judges and writes alone
+        }
         signal(SIGINT, SIG_DFL);
         std::fclose(ck);
         std::fclose(tr);

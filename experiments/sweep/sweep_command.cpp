@@ -23,6 +23,8 @@
 #include "experiments/sweep/sweep.hpp"
 #include "experiments/sweep/sweep_config.hpp"
 #include "experiments/cli/ctrl_c.hpp"
+#include "experiments/mpi/mpi_session.hpp"
+#include "experiments/mpi/work_farm.hpp"
 
 namespace droptort {
 
@@ -192,23 +194,40 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--config", *config, "Sweep config JSON (droptort.sweep/1)")->required();
     cmd->add_option("--out", *out_dir, "Output folder (a sweep found there with the same config is resumed)")->required();
     return [config, out_dir, &global]() {
-        const SweepConfig c = sweep_config_from_json(read_json_file(*config, "--config"), *config);
+        // Every rank reads the config; rank 0 alone reads the checkpoint and writes.
+        SweepConfig c;
         const fs::path out(*out_dir);
-        std::error_code ec;
-        fs::create_directories(out, ec);
-        if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
-        const std::string cfg_text = sweep_config_to_json(c).dump(1) + "\n";
         const fs::path ckpt = out / "checkpoint.jsonl";
         std::vector<MediumOutcome> outcomes;
-        if (fs::exists(ckpt)) {
-            if (!fs::exists(out / "config.json") || read_text_file((out / "config.json").string(), "--out") != cfg_text)
-                throw InputError("--out", "'" + out.string() + "' holds a sweep with another config: use another --out");
-            outcomes = read_sweep_checkpoint(c, ckpt);
-            if (!global.quiet) std::fprintf(stderr, "sweep: resuming, %zu media done\n", outcomes.size());
-        }
-        write_file(out / "config.json", cfg_text);
+        mpi_agree([&] {
+            c = sweep_config_from_json(read_json_file(*config, "--config"), *config);
+            if (!mpi_root()) return;
+            std::error_code ec;
+            fs::create_directories(out, ec);
+            if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
+            const std::string cfg_text = sweep_config_to_json(c).dump(1) + "\n";
+            if (fs::exists(ckpt)) {
+                if (!fs::exists(out / "config.json") || read_text_file((out / "config.json").string(), "--out") != cfg_text)
+                    throw InputError("--out", "'" + out.string() + "' holds a sweep with another config: use another --out");
+                outcomes = read_sweep_checkpoint(c, ckpt);
+                if (!global.quiet) std::fprintf(stderr, "sweep: resuming, %zu media done\n", outcomes.size());
+            }
+            write_file(out / "config.json", cfg_text);
+        });
 
         const EquilibriumRing eq = equilibrium_ring(c.params);
+        // MPI: a unit is a medium's task number, its result the checkpoint line.
+        std::unique_ptr<WorkFarm> farm;
+        if (mpi_distributed()) {
+            farm = std::make_unique<WorkFarm>([&](const std::string& unit) {
+                const int t = std::stoi(unit);
+                return outcome_to_json(run_medium(c, t / c.media, t % c.media, eq.area)).dump();
+            });
+            if (!mpi_root()) {
+                farm->serve();
+                return 0;
+            }
+        }
         const int np = static_cast<int>(c.porosities.size());
         std::vector<char> done(static_cast<std::size_t>(np * c.media), 0);
         for (const MediumOutcome& m : outcomes) done[static_cast<std::size_t>(m.porosity_index * c.media + m.medium)] = 1;
@@ -226,12 +245,9 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         ProgressLine line = ProgressLine::for_stderr();
         // Ctrl-C: start no new medium, keep the finished ones (a second Ctrl-C quits at once).
         const std::atomic<bool>& g_interrupted = install_ctrl_c();
-        tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
-            if (g_interrupted) return;
-            const int t = todo[k];
-            MediumOutcome m = run_medium(c, t / c.media, t % c.media, eq.area);
+        auto record = [&](MediumOutcome m, const std::string& json_line) {
             std::lock_guard<std::mutex> lock(mu);
-            std::fputs((outcome_to_json(m).dump() + "\n").c_str(), ck);
+            std::fputs((json_line + "\n").c_str(), ck);
             std::fflush(ck);  // a killed sweep loses at most the medium being written
             sims += static_cast<long>(m.droplets.size());
             for (const DropletRow& d : m.droplets) steps += d.steps;
@@ -247,7 +263,27 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
                               per * static_cast<double>(done.size() - outcomes.size()));
                 line.update(buf, el);
             }
-        });
+        };
+        if (farm) {
+            std::vector<std::string> units;
+            for (int t : todo) units.push_back(std::to_string(t));
+            farm->run(
+                units,
+                [&](std::size_t, std::string result) {
+                    record(outcome_from_json(nlohmann::json::parse(result), "a rank's medium"), result);
+                },
+                [&] { return g_interrupted.load(); });
+            report_traffic(farm->traffic(), global.quiet, "sweep");
+            farm.reset();
+        } else {
+            tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+                if (g_interrupted) return;
+                const int t = todo[k];
+                MediumOutcome m = run_medium(c, t / c.media, t % c.media, eq.area);
+                const std::string json_line = outcome_to_json(m).dump();
+                record(std::move(m), json_line);
+            });
+        }
         std::fclose(ck);
         if (!global.quiet) line.finish();
         signal(SIGINT, SIG_DFL);

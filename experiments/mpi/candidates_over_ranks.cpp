@@ -1,0 +1,88 @@
+#include "experiments/mpi/candidates_over_ranks.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace droptort {
+
+namespace {
+
+template <class T>
+void put(std::string& s, const T& v) {
+    s.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+class Reader {
+public:
+    explicit Reader(const std::string& s) : s_(s) {}
+    template <class T>
+    T get() {
+        T v;
+        take(&v, sizeof v);
+        return v;
+    }
+    void take(void* to, std::size_t n) {
+        if (pos_ + n > s_.size()) throw std::runtime_error("MPI: a truncated evaluation message");
+        std::memcpy(to, s_.data() + pos_, n);
+        pos_ += n;
+    }
+
+private:
+    const std::string& s_;
+    std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::string evaluation_bytes(const Evaluation& e) {
+    std::string s;
+    for (double v : {e.value, e.fitness, e.tortuosity, e.porosity, e.violation, e.stuck_fraction}) put(s, v);
+    put(s, static_cast<std::int64_t>(e.steps));
+    put(s, static_cast<std::int32_t>(e.failed));
+    put(s, static_cast<std::uint8_t>(e.feasible));
+    put(s, static_cast<std::uint32_t>(e.status.size()));
+    s += e.status;
+    put(s, static_cast<std::uint32_t>(e.touched_grains.size()));
+    for (int g : e.touched_grains) put(s, static_cast<std::int32_t>(g));
+    return s;
+}
+
+Evaluation evaluation_from_bytes(const std::string& b) {
+    Reader r(b);
+    Evaluation e;
+    for (double* v : {&e.value, &e.fitness, &e.tortuosity, &e.porosity, &e.violation, &e.stuck_fraction})
+        *v = r.get<double>();
+    e.steps = static_cast<long>(r.get<std::int64_t>());
+    e.failed = r.get<std::int32_t>();
+    e.feasible = r.get<std::uint8_t>() != 0;
+    e.status.resize(r.get<std::uint32_t>());
+    r.take(e.status.data(), e.status.size());
+    e.touched_grains.resize(r.get<std::uint32_t>());
+    for (int& g : e.touched_grains) g = r.get<std::int32_t>();
+    return e;
+}
+
+std::string layout_bytes(const std::vector<double>& x) {
+    return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
+}
+
+std::vector<double> layout_from_bytes(const std::string& b) {
+    std::vector<double> x(b.size() / sizeof(double));
+    std::memcpy(x.data(), b.data(), x.size() * sizeof(double));
+    return x;
+}
+
+CandidatesOverRanks::CandidatesOverRanks(const Objective& objective)
+    : objective_(objective),
+      farm_([this](const std::string& unit) { return evaluation_bytes(objective_.evaluate(layout_from_bytes(unit))); }) {}
+
+std::vector<Evaluation> CandidatesOverRanks::evaluate(std::span<const std::vector<double>* const> candidates) {
+    std::vector<std::string> units;
+    units.reserve(candidates.size());
+    for (const std::vector<double>* x : candidates) units.push_back(layout_bytes(*x));
+    std::vector<Evaluation> out(candidates.size());
+    farm_.run(units, [&](std::size_t i, std::string result) { out[i] = evaluation_from_bytes(result); });
+    return out;
+}
+
+}  // namespace droptort
