@@ -7,6 +7,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev libpagmo-dev
+  libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   "$@"
 )

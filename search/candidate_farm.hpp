@@ -11,11 +11,12 @@
 namespace droptort {
 
 class CandidateFarm {
-public:
+  public:
     virtual ~CandidateFarm() = default;
     // Evaluates every candidate with the search's objective; called from several threads at
     // once by multi-start runs, so it must be thread-safe. Throws if an evaluation failed.
-    virtual std::vector<Evaluation> evaluate(std::span<const std::vector<double>* const> candidates) = 0;
+    virtual std::vector<Evaluation> evaluate(
+        std::span<const std::vector<double>* const> candidates) = 0;
 };
 
 }  // namespace droptort

@@ -66,6 +66,7 @@ public:
     // Batches are simulated by 'farm' (not owned; children inherit it) instead of this
     // process's threads; nullptr (the default): TBB threads here.
     void set_farm(CandidateFarm* farm) { farm_ = farm; }
+    CandidateFarm* farm() const { return farm_; }
 
     // An evaluator for multi-start run 'stream' (>= 1) with its own share of evaluations,
     // sharing the objective, clock and cancellation. Its records stay with it until absorb().

@@ -27,8 +27,10 @@ std::vector<std::vector<std::string>> without_wall_columns(const std::string& te
         bool quoted = false;
         for (char ch : line) {
             if (ch == '"') quoted = !quoted;
-            if (ch == ',' && !quoted) cols.emplace_back();
-            else cols.back() += ch;
+            if (ch == ',' && !quoted)
+                cols.emplace_back();
+            else
+                cols.back() += ch;
         }
         rows.push_back(cols);
     }
@@ -73,18 +75,21 @@ std::multiset<std::string> checkpoint_records(const std::string& text) {
 }
 
 class MpiCli : public test::CliTest {
-protected:
+  protected:
     // mpirun as root, more ranks than cores, and no MPI chatter on stderr but its own errors.
     static std::string mpirun(int ranks, const std::string& args) {
-        return std::string(DROPTORT_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) + " " +
-               DROPTORT_EXE + " " + args;
+        return std::string(DROPTORT_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " +
+               std::to_string(ranks) + " " + DROPTORT_EXE + " " + args;
     }
     CliRun shell(const std::string& cmd) const {
-        const int status = std::system((cmd + " >" + path("stdout") + " 2>" + path("stderr")).c_str());
+        const int status =
+            std::system((cmd + " >" + path("stdout") + " 2>" + path("stderr")).c_str());
         return {decode(status), slurp(path("stdout")), slurp(path("stderr")), 0.0};
     }
     CliRun run_mpi(int ranks, const std::string& args) const { return shell(mpirun(ranks, args)); }
-    std::string file(const std::string& out, const std::string& name) const { return slurp(path(out + "/" + name)); }
+    std::string file(const std::string& out, const std::string& name) const {
+        return slurp(path(out + "/" + name));
+    }
     json json_file(const std::string& out, const std::string& name) const {
         return without_wall_fields(json::parse(file(out, name)));
     }
@@ -107,7 +112,8 @@ protected:
             if (ppid != launcher) continue;
             std::ifstream env("/proc/" + std::to_string(pid) + "/environ");
             const std::string environ((std::istreambuf_iterator<char>(env)), {});
-            if (environ.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos)
+            if (environ.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') !=
+                std::string::npos)
                 found = pid;
         }
         if (d) ::closedir(d);
@@ -118,7 +124,8 @@ protected:
     CliRun run_mpi_killing_rank(int ranks, const std::string& args, int rank, Ready ready) const {
         const pid_t pid = ::fork();
         if (pid == 0) {
-            const std::string cmd = "exec " + mpirun(ranks, args) + " >" + path("stdout") + " 2>" + path("stderr");
+            const std::string cmd =
+                "exec " + mpirun(ranks, args) + " >" + path("stdout") + " 2>" + path("stderr");
             ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
             ::_exit(127);
         }
@@ -135,10 +142,11 @@ protected:
 };
 
 class MpiSweep : public MpiCli {
-protected:
+  protected:
     void SetUp() override {
         MpiCli::SetUp();
-        write("s.json", R"({"porosities": [0.6, 0.75, 0.9], "media": 6, "droplets": 3, "averaging_chunk": 3,
+        write("s.json",
+              R"({"porosities": [0.6, 0.75, 0.9], "media": 6, "droplets": 3, "averaging_chunk": 3,
             "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}})");
         // Long enough (a few seconds) to be killed half-way.
         write("long.json", R"({"porosities": [0.6, 0.75, 0.9], "media": 20, "droplets": 6,
@@ -151,7 +159,8 @@ protected:
         for (const char* f : {"fig4/droplets.csv", "fig4/media.csv", "fig7/averages.csv"})
             EXPECT_EQ(file(a, f), file(b, f)) << f;
         EXPECT_EQ(json_file(a, "summary.json"), json_file(b, "summary.json"));
-        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")), checkpoint_records(file(b, "checkpoint.jsonl")));
+        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")),
+                  checkpoint_records(file(b, "checkpoint.jsonl")));
     }
 };
 
@@ -168,10 +177,11 @@ TEST_F(MpiSweep, TwoAndThreeRanksGiveTheOutputsOfOneProcess) {
 TEST_F(MpiSweep, KilledRankKeepsTheCheckpointAndTwoRanksResumeThree) {
     ASSERT_EQ(run(sweep("one", "long.json")).code, 0);
     const std::string ckpt = path("k/checkpoint.jsonl");
-    const CliRun killed =
-        run_mpi_killing_rank(3, "--threads 1 " + sweep("k", "long.json"), 1, [&] { return lines_in(ckpt) >= 3; });
+    const CliRun killed = run_mpi_killing_rank(3, "--threads 1 " + sweep("k", "long.json"), 1,
+                                               [&] { return lines_in(ckpt) >= 3; });
     EXPECT_NE(killed.code, 0);
-    EXPECT_NE(killed.err.find("rank 1"), std::string::npos) << killed.err;  // mpirun names the dead rank
+    EXPECT_NE(killed.err.find("rank 1"), std::string::npos)
+        << killed.err;  // mpirun names the dead rank
     ASSERT_FALSE(fs::exists(path("k/summary.json"))) << "the sweep finished before the kill";
     const long kept = lines_in(ckpt);
     EXPECT_GE(kept, 3);
@@ -182,9 +192,10 @@ TEST_F(MpiSweep, KilledRankKeepsTheCheckpointAndTwoRanksResumeThree) {
 
 TEST_F(MpiSweep, RankThatCannotReadItsConfigFailsTheJobWithTheOneLineError) {
     // Two programs in one job (MPMD): rank 1 is given a config it cannot read.
-    const CliRun r = shell(std::string(DROPTORT_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 1 " + DROPTORT_EXE +
-                           " " + sweep("x") + " : -n 1 " + DROPTORT_EXE + " sweep --config " + path("missing.json") +
-                           " --out " + path("x"));
+    const CliRun r =
+        shell(std::string(DROPTORT_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 1 " +
+              DROPTORT_EXE + " " + sweep("x") + " : -n 1 " + DROPTORT_EXE + " sweep --config " +
+              path("missing.json") + " --out " + path("x"));
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("droptort: error: --config: cannot read"), std::string::npos) << r.err;
     std::istringstream in(r.err);
@@ -195,7 +206,7 @@ TEST_F(MpiSweep, RankThatCannotReadItsConfigFailsTheJobWithTheOneLineError) {
 }
 
 class MpiCompare : public MpiCli {
-protected:
+  protected:
     void SetUp() override {
         MpiCli::SetUp();
         // 2 optimizers x 1 objective x 2 instances x 2 seeds = 8 runs of 12 evaluations.
@@ -217,7 +228,8 @@ protected:
         for (const char* f : {"traces.csv", "runs.csv", "curves.csv", "ecdf.csv"})
             EXPECT_EQ(without_wall_columns(file(a, f)), without_wall_columns(file(b, f))) << f;
         EXPECT_EQ(json_file(a, "summary.json"), json_file(b, "summary.json"));
-        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")), checkpoint_records(file(b, "checkpoint.jsonl")));
+        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")),
+                  checkpoint_records(file(b, "checkpoint.jsonl")));
     }
 };
 
@@ -232,8 +244,8 @@ TEST_F(MpiCompare, KilledRankThenThreeRanksResumeTwo) {
     ASSERT_EQ(run(compare("one", "long.json")).code, 0);
     const std::string ckpt = path("k/checkpoint.jsonl");
     // Header line + 2 runs checkpointed, then rank 1 dies.
-    const CliRun killed =
-        run_mpi_killing_rank(2, "--threads 1 " + compare("k", "long.json"), 1, [&] { return lines_in(ckpt) >= 3; });
+    const CliRun killed = run_mpi_killing_rank(2, "--threads 1 " + compare("k", "long.json"), 1,
+                                               [&] { return lines_in(ckpt) >= 3; });
     EXPECT_NE(killed.err.find("rank 1"), std::string::npos) << killed.err;
     EXPECT_NE(killed.code, 0);
     ASSERT_FALSE(fs::exists(path("k/summary.json"))) << "the comparison finished before the kill";
@@ -243,7 +255,7 @@ TEST_F(MpiCompare, KilledRankThenThreeRanksResumeTwo) {
 }
 
 class MpiSearch : public MpiCli {
-protected:
+  protected:
     void SetUp() override {
         MpiCli::SetUp();
         ASSERT_EQ(run("generate --porosity 0.8 --seed 2 --out " + path("m.json")).code, 0);
@@ -255,13 +267,15 @@ protected:
                              "objective": {"kind": "single"}, "robustness": {"starts": 4}})");
     }
     std::string search(const std::string& cfg, const std::string& out, long evaluations) const {
-        return "search --quiet --medium " + path("m.json") + " --config " + path(cfg) + " --evaluations " +
-               std::to_string(evaluations) + " --out " + path(out);
+        return "search --quiet --medium " + path("m.json") + " --config " + path(cfg) +
+               " --evaluations " + std::to_string(evaluations) + " --out " + path(out);
     }
     void expect_same(const std::string& a, const std::string& b) const {
-        EXPECT_EQ(without_wall_columns(file(a, "trace.csv")), without_wall_columns(file(b, "trace.csv")));
+        EXPECT_EQ(without_wall_columns(file(a, "trace.csv")),
+                  without_wall_columns(file(b, "trace.csv")));
         EXPECT_EQ(json_file(a, "best.json"), json_file(b, "best.json"));
-        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")), checkpoint_records(file(b, "checkpoint.jsonl")));
+        EXPECT_EQ(checkpoint_records(file(a, "checkpoint.jsonl")),
+                  checkpoint_records(file(b, "checkpoint.jsonl")));
     }
 };
 
@@ -279,7 +293,8 @@ TEST_F(MpiSearch, TwoAndThreeRanksGiveTheSearchOfOneProcess) {
 TEST_F(MpiSearch, CheckpointOfThreeRanksResumesWithTwo) {
     ASSERT_EQ(run(search("ls.json", "one", 16)).code, 0);
     ASSERT_EQ(run_mpi(3, "--threads 1 " + search("ls.json", "part", 7)).code, 0);
-    const CliRun r = run_mpi(2, "--threads 1 search --quiet --out " + path("part") + " --resume --evaluations 16");
+    const CliRun r = run_mpi(
+        2, "--threads 1 search --quiet --out " + path("part") + " --resume --evaluations 16");
     ASSERT_EQ(r.code, 0) << r.err;
     expect_same("part", "one");
 }

@@ -69,54 +69,54 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<RunKey> todo;
         CompareCheckpoint saved_runs;
         mpi_agree([&] {
-        if (f->config.empty() && !f->resume)
-            throw InputError("--config", "is required (or --resume to continue --out)");
-        if (f->resume && !fs::exists(saved))
-            throw InputError("--resume",
-                             "no comparison to resume in '" + out.string() + "' (no config.json)");
-        const std::string source = f->config.empty() ? saved.string() : f->config;
-        c = compare_config_from_json(
-            read_json_file(source, f->config.empty() ? "--resume" : "--config"), source);
-        c.params.validate();
-        instances = compare_instances(c);
-        keys = compare_runs(c);
-        if (!mpi_root()) return;
-        const std::string cfg_text = compare_config_to_json(c).dump(1) + "\n";
-        const bool resuming = fs::exists(ckpt);
-        if (resuming && (!fs::exists(saved) || read_text_file(saved.string(), "--out") != cfg_text))
-            throw InputError(
-                "--out",
-                "'" + out.string() + "' holds a comparison with another config: use another --out");
-        if (f->resume && !resuming && !f->config.empty() &&
-            read_text_file(saved.string(), "--out") != cfg_text)
-            throw InputError("--config",
-                             "differs from the comparison saved in '" + out.string() + "'");
-        std::error_code ec;
-        fs::create_directories(out / "instances", ec);
-        if (ec)
-            throw InputError("--out",
-                             "cannot create folder '" + out.string() + "': " + ec.message());
-        for (std::size_t i = 0; i < instances.size(); ++i)
-            write_file(out / "instances" / ("instance-" + std::to_string(i) + ".json"),
-                       medium_to_json(instances[i]).dump(1) + "\n");
-        write_file(saved, cfg_text);
+            if (f->config.empty() && !f->resume)
+                throw InputError("--config", "is required (or --resume to continue --out)");
+            if (f->resume && !fs::exists(saved))
+                throw InputError("--resume",
+                                 "no comparison to resume in '" + out.string() + "' (no config.json)");
+            const std::string source = f->config.empty() ? saved.string() : f->config;
+            c = compare_config_from_json(
+                read_json_file(source, f->config.empty() ? "--resume" : "--config"), source);
+            c.params.validate();
+            instances = compare_instances(c);
+            keys = compare_runs(c);
+            if (!mpi_root()) return;
+            const std::string cfg_text = compare_config_to_json(c).dump(1) + "\n";
+            const bool resuming = fs::exists(ckpt);
+            if (resuming && (!fs::exists(saved) || read_text_file(saved.string(), "--out") != cfg_text))
+                throw InputError(
+                    "--out",
+                    "'" + out.string() + "' holds a comparison with another config: use another --out");
+            if (f->resume && !resuming && !f->config.empty() &&
+                read_text_file(saved.string(), "--out") != cfg_text)
+                throw InputError("--config",
+                                 "differs from the comparison saved in '" + out.string() + "'");
+            std::error_code ec;
+            fs::create_directories(out / "instances", ec);
+            if (ec)
+                throw InputError("--out",
+                                 "cannot create folder '" + out.string() + "': " + ec.message());
+            for (std::size_t i = 0; i < instances.size(); ++i)
+                write_file(out / "instances" / ("instance-" + std::to_string(i) + ".json"),
+                           medium_to_json(instances[i]).dump(1) + "\n");
+            write_file(saved, cfg_text);
 
-        // Finished runs from the checkpoint (a torn last line is dropped).
-        saved_runs = read_compare_checkpoint(ckpt, keys.size());
-        results.resize(keys.size());
-        done.assign(keys.size(), 0);
-        for (std::size_t i = 0; i < keys.size(); ++i)
-            if (saved_runs.runs[i]) {
-                const std::size_t levels = c.held_out.epsilons.size() + (c.held_out.inlet ? 1 : 0);
-                if (saved_runs.runs[i]->held_out.size() != levels)
-                    throw InputError(ckpt.string(), "run " + std::to_string(i) + " has " +
-                                                        std::to_string(saved_runs.runs[i]->held_out.size()) +
-                                                        " held-out levels, the config gives " + std::to_string(levels));
-                done[i] = 1;
-                results[i] = std::move(*saved_runs.runs[i]);
-            }
-        for (const RunKey& k : keys)
-            if (!done[static_cast<std::size_t>(k.run)]) todo.push_back(k);
+            // Finished runs from the checkpoint (a torn last line is dropped).
+            saved_runs = read_compare_checkpoint(ckpt, keys.size());
+            results.resize(keys.size());
+            done.assign(keys.size(), 0);
+            for (std::size_t i = 0; i < keys.size(); ++i)
+                if (saved_runs.runs[i]) {
+                    const std::size_t levels = c.held_out.epsilons.size() + (c.held_out.inlet ? 1 : 0);
+                    if (saved_runs.runs[i]->held_out.size() != levels)
+                        throw InputError(ckpt.string(), "run " + std::to_string(i) + " has " +
+                                                            std::to_string(saved_runs.runs[i]->held_out.size()) +
+                                                            " held-out levels, the config gives " + std::to_string(levels));
+                    done[i] = 1;
+                    results[i] = std::move(*saved_runs.runs[i]);
+                }
+            for (const RunKey& k : keys)
+                if (!done[static_cast<std::size_t>(k.run)]) todo.push_back(k);
         });
 
         // MPI: a unit is a run id, its result the run's checkpoint line; every rank reports
@@ -197,26 +197,27 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                 failure = std::current_exception();
             }
             report_traffic(farm->traffic(), global.quiet, "compare");
-        } else
-        tbb::parallel_for(std::size_t{0}, todo.size(), std::size_t{1}, [&](std::size_t i) {
-            if (g_interrupted || failed) return;  // Ctrl-C: start nothing new, finish what runs
-            // Isolated: while this run waits inside its own parallel loops, its thread must
-            // not pick up another run (NLopt's generator state is per thread).
-            RunResult r;
-            try {
-                tbb::this_task_arena::isolate(
-                    [&] { r = run_compare_one(c, instances, todo[i], &progress); });
-            } catch (...) {
-                // Caught here, not by TBB: an exception escaping the loop would cancel the
-                // runs in flight half-way, and a cancelled run must never be checkpointed.
-                std::lock_guard<std::mutex> lock(mu);
-                if (!failure) failure = std::current_exception();
-                failed = true;
-                return;
-            }
-            const std::string line = run_to_json(c, todo[i], r).dump();
-            record(std::move(r), line);
-        });
+        } else {
+            tbb::parallel_for(std::size_t{0}, todo.size(), std::size_t{1}, [&](std::size_t i) {
+                if (g_interrupted || failed) return;  // Ctrl-C: start nothing new, finish what runs
+                // Isolated: while this run waits inside its own parallel loops, its thread must
+                // not pick up another run (NLopt's generator state is per thread).
+                RunResult r;
+                try {
+                    tbb::this_task_arena::isolate(
+                        [&] { r = run_compare_one(c, instances, todo[i], &progress); });
+                } catch (...) {
+                    // Caught here, not by TBB: an exception escaping the loop would cancel the
+                    // runs in flight half-way, and a cancelled run must never be checkpointed.
+                    std::lock_guard<std::mutex> lock(mu);
+                    if (!failure) failure = std::current_exception();
+                    failed = true;
+                    return;
+                }
+                const std::string line = run_to_json(c, todo[i], r).dump();
+                record(std::move(r), line);
+            });
+        }
         finished = true;
         progress_thread.join();
         farm.reset();  // the other ranks are done

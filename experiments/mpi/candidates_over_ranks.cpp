@@ -13,7 +13,7 @@ void put(std::string& s, const T& v) {
 }
 
 class Reader {
-public:
+  public:
     explicit Reader(const std::string& s) : s_(s) {}
     template <class T>
     T get() {
@@ -27,7 +27,7 @@ public:
         pos_ += n;
     }
 
-private:
+  private:
     const std::string& s_;
     std::size_t pos_ = 0;
 };
@@ -36,7 +36,8 @@ private:
 
 std::string evaluation_bytes(const Evaluation& e) {
     std::string s;
-    for (double v : {e.value, e.fitness, e.tortuosity, e.porosity, e.violation, e.stuck_fraction}) put(s, v);
+    for (double v : {e.value, e.fitness, e.tortuosity, e.porosity, e.violation, e.stuck_fraction})
+        put(s, v);
     put(s, static_cast<std::int64_t>(e.steps));
     put(s, static_cast<std::int32_t>(e.failed));
     put(s, static_cast<std::uint8_t>(e.feasible));
@@ -50,7 +51,8 @@ std::string evaluation_bytes(const Evaluation& e) {
 Evaluation evaluation_from_bytes(const std::string& b) {
     Reader r(b);
     Evaluation e;
-    for (double* v : {&e.value, &e.fitness, &e.tortuosity, &e.porosity, &e.violation, &e.stuck_fraction})
+    for (double* v :
+         {&e.value, &e.fitness, &e.tortuosity, &e.porosity, &e.violation, &e.stuck_fraction})
         *v = r.get<double>();
     e.steps = static_cast<long>(r.get<std::int64_t>());
     e.failed = r.get<std::int32_t>();
@@ -73,15 +75,18 @@ std::vector<double> layout_from_bytes(const std::string& b) {
 }
 
 CandidatesOverRanks::CandidatesOverRanks(const Objective& objective)
-    : objective_(objective),
-      farm_([this](const std::string& unit) { return evaluation_bytes(objective_.evaluate(layout_from_bytes(unit))); }) {}
+    : objective_(objective), farm_([this](const std::string& unit) {
+          return evaluation_bytes(objective_.evaluate(layout_from_bytes(unit)));
+      }) {}
 
-std::vector<Evaluation> CandidatesOverRanks::evaluate(std::span<const std::vector<double>* const> candidates) {
+std::vector<Evaluation> CandidatesOverRanks::evaluate(
+    std::span<const std::vector<double>* const> candidates) {
     std::vector<std::string> units;
     units.reserve(candidates.size());
     for (const std::vector<double>* x : candidates) units.push_back(layout_bytes(*x));
     std::vector<Evaluation> out(candidates.size());
-    farm_.run(units, [&](std::size_t i, std::string result) { out[i] = evaluation_from_bytes(result); });
+    farm_.run(units,
+              [&](std::size_t i, std::string result) { out[i] = evaluation_from_bytes(result); });
     return out;
 }
 

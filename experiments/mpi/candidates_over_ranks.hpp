@@ -11,14 +11,15 @@
 namespace droptort {
 
 class CandidatesOverRanks : public CandidateFarm {
-public:
+  public:
     // Collective: every rank constructs it; ranks other than 0 then call serve().
     explicit CandidatesOverRanks(const Objective& objective);
-    std::vector<Evaluation> evaluate(std::span<const std::vector<double>* const> candidates) override;
+    std::vector<Evaluation> evaluate(
+        std::span<const std::vector<double>* const> candidates) override;
     void serve() { farm_.serve(); }
     FarmTraffic traffic() const { return farm_.traffic(); }
 
-private:
+  private:
     const Objective& objective_;
     WorkFarm farm_;
 };

@@ -47,7 +47,9 @@ MpiSession::MpiSession(int& argc, char**& argv) {
     int provided = 0;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
     g_initialised = true;
-    if (provided < MPI_THREAD_SERIALIZED) throw std::runtime_error("MPI: this MPI library cannot be called from a thread other than main");
+    if (provided < MPI_THREAD_SERIALIZED)
+        throw std::runtime_error(
+            "MPI: this MPI library cannot be called from a thread other than main");
     MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
     MPI_Comm_size(MPI_COMM_WORLD, &g_size);
 #else
@@ -68,11 +70,16 @@ MpiSession::~MpiSession() {
 #endif
 }
 
-int mpi_rank() { return g_rank; }
-int mpi_size() { return g_size; }
+int mpi_rank() {
+    return g_rank;
+}
+int mpi_size() {
+    return g_size;
+}
 
 int local_slots() {
-    return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    return static_cast<int>(
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 }
 
 void mpi_agree(const std::function<void()>& setup) {

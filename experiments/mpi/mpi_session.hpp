@@ -7,7 +7,7 @@
 namespace droptort {
 
 class MpiSession {
-public:
+  public:
     MpiSession(int& argc, char**& argv);
     ~MpiSession();  // waits for every rank without spinning, then MPI_Finalize
     MpiSession(const MpiSession&) = delete;
@@ -17,9 +17,13 @@ public:
 // 0 and 1 when MPI is not in use (not compiled in, or no launcher).
 int mpi_rank();
 int mpi_size();
-inline bool mpi_root() { return mpi_rank() == 0; }
+inline bool mpi_root() {
+    return mpi_rank() == 0;
+}
 // More than one rank: the commands distribute their work (otherwise they run as before).
-inline bool mpi_distributed() { return mpi_size() > 1; }
+inline bool mpi_distributed() {
+    return mpi_size() > 1;
+}
 
 // A rank that leaves a collective step because another rank failed: run_cli returns 'code'
 // without printing (the failing rank printed the one-line error).

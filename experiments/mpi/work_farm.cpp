@@ -52,7 +52,9 @@ struct WorkFarm::Batch {
 
 namespace {
 
-MPI_Comm& comm_of(void* c) { return *static_cast<MPI_Comm*>(c); }
+MPI_Comm& comm_of(void* c) {
+    return *static_cast<MPI_Comm*>(c);
+}
 
 // A message waiting on 'comm', received whole; false if none.
 bool receive(MPI_Comm comm, std::string& bytes, int& source, int& tag) {
@@ -76,7 +78,11 @@ void send(MPI_Comm comm, int dest, int tag, const std::string& bytes) {
 }  // namespace
 
 WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress)
-    : task_(std::move(task)), progress_(progress), rank_(mpi_rank()), size_(mpi_size()), slots_(local_slots()) {
+    : task_(std::move(task)),
+      progress_(progress),
+      rank_(mpi_rank()),
+      size_(mpi_size()),
+      slots_(local_slots()) {
     auto* comm = new MPI_Comm;
     comm_ = comm;
     MPI_Request r;
@@ -116,7 +122,9 @@ void WorkFarm::dispatch_loop() {
                 std::lock_guard<std::mutex> lk(mu_);
                 if (pending_.empty()) break;
                 for (int r = 1; r < size_; ++r)
-                    if (free_slots_[static_cast<std::size_t>(r)] > (dest ? free_slots_[static_cast<std::size_t>(dest)] : 0)) dest = r;
+                    if (free_slots_[static_cast<std::size_t>(r)] >
+                        (dest ? free_slots_[static_cast<std::size_t>(dest)] : 0))
+                        dest = r;
                 if (!dest) break;
                 job = pending_.front();
                 pending_.pop_front();
@@ -146,15 +154,19 @@ void WorkFarm::dispatch_loop() {
                     continue;
                 }
                 const auto it = remote_.find(id_of(bytes));
-                if (it == remote_.end()) throw std::logic_error("MPI: a result for a unit never sent");
+                if (it == remote_.end())
+                    throw std::logic_error("MPI: a result for a unit never sent");
                 job = it->second;
                 remote_.erase(it);
                 ++free_slots_[static_cast<std::size_t>(source)];
                 ++traffic_.remote_tasks;
             }
             std::string payload = bytes.substr(sizeof(std::uint64_t));
-            if (tag == kResult) finish(*job.batch, job.index, std::move(payload), "");
-            else finish(*job.batch, job.index, "", "rank " + std::to_string(source) + ": " + payload);
+            if (tag == kResult)
+                finish(*job.batch, job.index, std::move(payload), "");
+            else
+                finish(*job.batch, job.index, "",
+                       "rank " + std::to_string(source) + ": " + payload);
         }
         {
             std::lock_guard<std::mutex> lk(mu_);
@@ -175,7 +187,8 @@ void WorkFarm::serve() {
         // Progress before results: rank 0 receives a rank's messages in order, so it has
         // every report before it stops listening.
         const auto now = std::chrono::steady_clock::now();
-        if (progress_ && running > 0 && now - last_report > std::chrono::milliseconds(500) && progress_->load() != reported) {
+        if (progress_ && running > 0 && now - last_report > std::chrono::milliseconds(500) &&
+            progress_->load() != reported) {
             reported = progress_->load();
             last_report = now;
             std::string m(sizeof reported, '\0');
@@ -227,7 +240,8 @@ void WorkFarm::serve() {
 
 #else  // built without MPI: mpi_size() is 1 and no command builds a farm
 
-WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress) : task_(std::move(task)), progress_(progress) {
+WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress)
+    : task_(std::move(task)), progress_(progress) {
     throw std::logic_error("droptort was built without MPI");
 }
 WorkFarm::~WorkFarm() = default;
@@ -262,10 +276,12 @@ void WorkFarm::compute_loop() {
                     error = "unknown error";
                 }
                 if (job.batch) {
-                    finish(*job.batch, job.index, std::move(out), error.empty() ? "" : "rank 0: " + error);
+                    finish(*job.batch, job.index, std::move(out),
+                           error.empty() ? "" : "rank 0: " + error);
                 } else {
                     std::lock_guard<std::mutex> lk(mu_);
-                    outbox_.push_back({job.index, !error.empty(), error.empty() ? std::move(out) : error});
+                    outbox_.push_back(
+                        {job.index, !error.empty(), error.empty() ? std::move(out) : error});
                     received_.erase(job.index);
                 }
             }
@@ -303,7 +319,8 @@ void WorkFarm::finish(Batch& b, std::size_t index, std::string result, std::stri
     cv_.notify_all();
 }
 
-void WorkFarm::run(const std::vector<std::string>& units, const Done& done, const std::function<bool()>& stop) {
+void WorkFarm::run(const std::vector<std::string>& units, const Done& done,
+                   const std::function<bool()>& stop) {
     Batch b;
     b.done = &done;
     b.remaining = units.size();
@@ -325,8 +342,9 @@ void WorkFarm::run(const std::vector<std::string>& units, const Done& done, cons
 
 void report_traffic(const FarmTraffic& t, bool quiet, const char* command) {
     if (quiet) return;
-    std::fprintf(stderr, "%s: MPI: %ld units over %d ranks (%ld on other ranks), %ld messages, %lld bytes\n", command,
-                 t.tasks, mpi_size(), t.remote_tasks, t.messages, t.bytes);
+    std::fprintf(
+        stderr, "%s: MPI: %ld units over %d ranks (%ld on other ranks), %ld messages, %lld bytes\n",
+        command, t.tasks, mpi_size(), t.remote_tasks, t.messages, t.bytes);
 }
 
 FarmTraffic WorkFarm::traffic() const {

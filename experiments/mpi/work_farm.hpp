@@ -33,7 +33,7 @@ struct FarmTraffic {
 void report_traffic(const FarmTraffic& t, bool quiet, const char* command);
 
 class WorkFarm {
-public:
+  public:
     using Task = std::function<std::string(const std::string& unit)>;
     using Done = std::function<void(std::size_t index, std::string result)>;
 
@@ -52,12 +52,15 @@ public:
     // once 'stop' returns true (polled) and the units in flight have: the others are not run.
     // A unit that threw: the others in flight finish, no new one starts, then this throws
     // std::runtime_error with the rank and message.
-    void run(const std::vector<std::string>& units, const Done& done, const std::function<bool()>& stop = {});
+    void run(const std::vector<std::string>& units, const Done& done,
+             const std::function<bool()>& stop = {});
 
-    long remote_progress() const { return remote_progress_.load(); }  // other ranks' counters, summed
+    long remote_progress() const {
+        return remote_progress_.load();
+    }  // other ranks' counters, summed
     FarmTraffic traffic() const;
 
-private:
+  private:
     struct Batch;
     struct Job {
         Batch* batch;
@@ -79,8 +82,8 @@ private:
     std::condition_variable cv_;  // local slots wait for units, callers for their batch
     std::deque<Job> pending_;
     bool closing_ = false;
-    std::vector<int> free_slots_;           // per rank
-    std::map<std::uint64_t, Job> remote_;   // in flight on other ranks
+    std::vector<int> free_slots_;          // per rank
+    std::map<std::uint64_t, Job> remote_;  // in flight on other ranks
     std::uint64_t next_id_ = 0;
     std::vector<long> rank_progress_;
     std::atomic<long> remote_progress_{0};
