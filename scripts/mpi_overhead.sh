@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The MPI overhead on one machine: 1 process x 2 threads against mpirun -n 2 x 1 thread, for a
 # sweep, a comparison and a search, alternating the two sides (A B A B ...), and the MPI
-# traffic rank 0 reports. Prints one CSV row per run and the median ratio per workload.
+# traffic rank 0 reports. Prints one CSV row per run and the median ratios per workload: of
+# units per second of the distributed phase, and of units per CPU-second of the whole command
+# (user + system of every process, mpirun's included), which a machine shared with other jobs
+# does not skew.
 #   scripts/mpi_overhead.sh [PAIRS]      (default 3 pairs; builds droptort if needed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +16,7 @@ mpi="mpirun --oversubscribe -n 2"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cat >"$work/sweep.json" <<'JSON'
-{"porosities": [0.6, 0.7, 0.8, 0.9], "media": 16, "droplets": 8, "seed": 3,
+{"porosities": [0.6, 0.7, 0.8, 0.9], "media": 40, "droplets": 8, "seed": 3,
  "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}}
 JSON
 cat >"$work/compare.json" <<'JSON'
@@ -33,21 +36,23 @@ run_one() {  # workload side
     local w=$1 side=$2 out="$work/$1-$2-$RANDOM" pre="" t0 t1 secs units err
     [ "$side" = mpi ] && pre="$mpi" && flags="--threads 1" || flags="--threads 2"
     t0=$(date +%s.%N)
+    local timed="/usr/bin/time -o $out.cpu -f %U+%S"
     case $w in
-    sweep) $pre "$exe" $flags sweep --config "$work/sweep.json" --out "$out" >/dev/null 2>"$out.err"
+    sweep) $timed $pre "$exe" $flags sweep --config "$work/sweep.json" --out "$out" >/dev/null 2>"$out.err"
            secs=$(python3 -c "import json;print(json.load(open('$out/summary.json'))['sweep_seconds_this_run'])")
-           units=$((4 * 16 * 8)) ;;  # droplets
-    compare) $pre "$exe" $flags compare --config "$work/compare.json" --out "$out" >/dev/null 2>"$out.err"
+           units=$((4 * 40 * 8)) ;;  # droplets
+    compare) $timed $pre "$exe" $flags compare --config "$work/compare.json" --out "$out" >/dev/null 2>"$out.err"
            t1=$(date +%s.%N); secs=$(python3 -c "print($t1 - $t0)")
            units=$((4 * 2 * 2 * 40)) ;;  # evaluations
-    search) $pre "$exe" $flags search --config "$work/search.json" --evaluations 96 --out "$out" >/dev/null 2>"$out.err"
+    search) $timed $pre "$exe" $flags search --config "$work/search.json" --evaluations 320 --out "$out" >/dev/null 2>"$out.err"
            secs=$(tail -1 "$out/trace.csv" | cut -d, -f3)
-           units=96 ;;
+           units=320 ;;
     esac
     traffic=$(grep -o "MPI: .*" "$out.err" | tr ',' ';' || true)
-    echo "$w,$side,$secs,$(python3 -c "print(round($units / $secs, 3))"),$traffic"
+    cpu=$(python3 -c "print($(tail -1 "$out.cpu"))")
+    echo "$w,$side,$secs,$(python3 -c "print(round($units / $secs, 3))"),$cpu,$(python3 -c "print(round($units / $cpu, 3))"),$traffic"
 }
-echo "workload,side,seconds,units_per_s,traffic"
+echo "workload,side,seconds,units_per_s,cpu_seconds,units_per_cpu_s,traffic"
 for w in sweep compare search; do
     for ((p = 0; p < pairs; ++p)); do
         run_one $w threads
@@ -60,7 +65,11 @@ rows = list(csv.reader(open(sys.argv[1])))
 for w in ("sweep", "compare", "search"):
     a = [float(r[3]) for r in rows if r[0] == w and r[1] == "threads"]
     b = [float(r[3]) for r in rows if r[0] == w and r[1] == "mpi"]
+    ca = [float(r[5]) for r in rows if r[0] == w and r[1] == "threads"]
+    cb = [float(r[5]) for r in rows if r[0] == w and r[1] == "mpi"]
     ratios = [y / x for x, y in zip(a, b)]
-    print(f"{w}: 1x2 threads {statistics.median(a):.3f}/s, 2 ranks x 1 thread {statistics.median(b):.3f}/s, "
-          f"ratio (median of pairs) {statistics.median(ratios):.3f} {['%.3f' % r for r in ratios]}")
+    cratios = [y / x for x, y in zip(ca, cb)]
+    print(f"{w}: per s: 1x2 threads {statistics.median(a):.3f}, 2 ranks x 1 thread {statistics.median(b):.3f}, "
+          f"ratio {statistics.median(ratios):.3f} {['%.3f' % r for r in ratios]}; per CPU-s: {statistics.median(ca):.3f}, "
+          f"{statistics.median(cb):.3f}, ratio {statistics.median(cratios):.3f} {['%.3f' % r for r in cratios]}")
 PY

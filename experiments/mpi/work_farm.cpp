@@ -5,6 +5,7 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -22,7 +23,20 @@ namespace {
 
 enum Tag : int { kTask = 1, kResult = 2, kError = 3, kProgress = 4, kStop = 5 };
 
-constexpr auto kIdle = std::chrono::microseconds(200);  // between polls with nothing to do
+// Polling with nothing to do: sleep, and longer the longer nothing happens (20 us doubling
+// to 1 ms), so that a result is picked up soon after a busy moment while an idle farm costs
+// a few hundred wake-ups a second, not a core.
+class IdleBackoff {
+public:
+    void idle() {
+        std::this_thread::sleep_for(wait_);
+        wait_ = std::min(wait_ * 2, std::chrono::microseconds(1000));
+    }
+    void busy() { wait_ = std::chrono::microseconds(20); }
+
+private:
+    std::chrono::microseconds wait_{20};
+};
 
 std::string with_id(std::uint64_t id, const std::string& bytes) {
     std::string m(sizeof id + bytes.size(), '\0');
@@ -112,6 +126,7 @@ WorkFarm::~WorkFarm() {
 void WorkFarm::dispatch_loop() {
     MPI_Comm comm = comm_of(comm_);
     std::string bytes;
+    IdleBackoff backoff;
     for (;;) {
         bool busy = false;
         for (;;) {  // hand pending units to ranks with a free slot (the freest first)
@@ -172,7 +187,7 @@ void WorkFarm::dispatch_loop() {
             std::lock_guard<std::mutex> lk(mu_);
             if (closing_ && remote_.empty()) break;
         }
-        if (!busy) std::this_thread::sleep_for(kIdle);
+        busy ? backoff.busy() : backoff.idle();
     }
     for (int r = 1; r < size_; ++r) send(comm, r, kStop, "");
 }
@@ -181,6 +196,7 @@ void WorkFarm::serve() {
     MPI_Comm comm = comm_of(comm_);
     std::string bytes;
     long running = 0, reported = progress_ ? progress_->load() : 0;
+    IdleBackoff backoff;
     auto last_report = std::chrono::steady_clock::now();
     for (bool stop = false; !stop;) {
         bool busy = false;
@@ -228,7 +244,7 @@ void WorkFarm::serve() {
             ++running;
             cv_.notify_all();
         }
-        if (!busy) std::this_thread::sleep_for(kIdle);
+        busy ? backoff.busy() : backoff.idle();
     }
     {
         std::lock_guard<std::mutex> lk(mu_);
