@@ -25,6 +25,8 @@
 #include "experiments/sweep/sweep_config.hpp"
 #include "experiments/sweep/variant_summary.hpp"
 #include "experiments/cli/ctrl_c.hpp"
+#include "experiments/mpi/mpi_session.hpp"
+#include "experiments/mpi/work_farm.hpp"
 
 namespace droptort {
 
@@ -194,27 +196,46 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--config", *config, "Sweep config JSON (droptort.sweep/1)")->required();
     cmd->add_option("--out", *out_dir, "Output folder (a sweep found there with the same config is resumed)")->required();
     return [config, out_dir, &global]() {
-        const SweepConfig c = sweep_config_from_json(read_json_file(*config, "--config"), *config);
+        // Every rank reads the config; rank 0 alone reads the checkpoint and writes.
+        SweepConfig c;
         const fs::path out(*out_dir);
-        std::error_code ec;
-        fs::create_directories(out, ec);
-        if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
-        const std::string cfg_text = sweep_config_to_json(c).dump(1) + "\n";
         const fs::path ckpt = out / "checkpoint.jsonl";
         std::vector<MediumOutcome> outcomes;
-        if (fs::exists(ckpt)) {
-            if (!fs::exists(out / "config.json") || read_text_file((out / "config.json").string(), "--out") != cfg_text)
-                throw InputError("--out", "'" + out.string() + "' holds a sweep with another config: use another --out");
-            outcomes = read_sweep_checkpoint(c, ckpt);
-            if (!global.quiet) std::fprintf(stderr, "sweep: resuming, %zu media done\n", outcomes.size());
-        }
-        write_file(out / "config.json", cfg_text);
+        mpi_agree([&] {
+            c = sweep_config_from_json(read_json_file(*config, "--config"), *config);
+            if (!mpi_root()) return;
+            std::error_code ec;
+            fs::create_directories(out, ec);
+            if (ec) throw InputError("--out", "cannot create folder '" + out.string() + "': " + ec.message());
+            const std::string cfg_text = sweep_config_to_json(c).dump(1) + "\n";
+            if (fs::exists(ckpt)) {
+                if (!fs::exists(out / "config.json") || read_text_file((out / "config.json").string(), "--out") != cfg_text)
+                    throw InputError("--out", "'" + out.string() + "' holds a sweep with another config: use another --out");
+                outcomes = read_sweep_checkpoint(c, ckpt);
+                if (!global.quiet) std::fprintf(stderr, "sweep: resuming, %zu media done\n", outcomes.size());
+            }
+            write_file(out / "config.json", cfg_text);
+        });
 
         const EquilibriumRing eq = equilibrium_ring(c.params);
         std::vector<double> s0;  // each variant's S0 (np, mass and springs change it)
         for (int v = 0; v < c.variant_count(); ++v) s0.push_back(v == 0 ? eq.area : equilibrium_area(c.params_of(v)));
         const int np = static_cast<int>(c.porosities.size()), nv = c.variant_count();
         auto task = [&](int v, int i, int j) { return (v * np + i) * c.media + j; };
+        auto run_task = [&](int t) {
+            const int v = t / (np * c.media), i = t / c.media % np;
+            return run_medium(c, v, i, t % c.media, s0[static_cast<std::size_t>(v)]);
+        };
+        // MPI: a unit is a medium's task number, its result the checkpoint line.
+        std::unique_ptr<WorkFarm> farm;
+        if (mpi_distributed()) {
+            farm = std::make_unique<WorkFarm>(
+                [&](const std::string& unit) { return outcome_to_json(run_task(std::stoi(unit))).dump(); });
+            if (!mpi_root()) {
+                farm->serve();
+                return 0;
+            }
+        }
         std::vector<char> done(static_cast<std::size_t>(nv * np * c.media), 0);
         for (const MediumOutcome& m : outcomes) done[static_cast<std::size_t>(task(m.variant, m.porosity_index, m.medium))] = 1;
         // Medium by medium, every porosity and variant of a medium together: an interrupted
@@ -236,16 +257,12 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         ProgressLine line = ProgressLine::for_stderr();
         // Ctrl-C: start no new medium, keep the finished ones (a second Ctrl-C quits at once).
         const std::atomic<bool>& g_interrupted = install_ctrl_c();
-        tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
-            if (g_interrupted) return;
-            const int t = todo[k];
-            const int v = t / (np * c.media), i = t / c.media % np;
-            MediumOutcome m = run_medium(c, v, i, t % c.media, s0[static_cast<std::size_t>(v)]);
+        auto record = [&](MediumOutcome m, const std::string& json_line) {
             std::lock_guard<std::mutex> lock(mu);
-            std::fputs((outcome_to_json(m).dump() + "\n").c_str(), ck);
+            std::fputs((json_line + "\n").c_str(), ck);
             std::fflush(ck);  // a killed sweep loses at most the medium being written
             sims += static_cast<long>(m.droplets.size());
-            for (const DropletRow& d : m.droplets) point_steps += static_cast<double>(d.steps) * c.params_of(v).np;
+            for (const DropletRow& d : m.droplets) point_steps += static_cast<double>(d.steps) * c.params_of(m.variant).np;
             outcomes.push_back(std::move(m));
             const auto now = std::chrono::steady_clock::now();
             if (!global.quiet && (now - last > std::chrono::milliseconds(500) || outcomes.size() == done.size())) {
@@ -258,7 +275,26 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
                               per * static_cast<double>(done.size() - outcomes.size()));
                 line.update(buf, el);
             }
-        });
+        };
+        if (farm) {
+            std::vector<std::string> units;
+            for (int t : todo) units.push_back(std::to_string(t));
+            farm->run(
+                units,
+                [&](std::size_t, std::string result) {
+                    record(outcome_from_json(nlohmann::json::parse(result), "a rank's medium"), result);
+                },
+                [&] { return g_interrupted.load(); });
+            report_traffic(farm->traffic(), global.quiet, "sweep");
+            farm.reset();
+        } else {
+            tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+                if (g_interrupted) return;
+                MediumOutcome m = run_task(todo[k]);
+                const std::string json_line = outcome_to_json(m).dump();
+                record(std::move(m), json_line);
+            });
+        }
         std::fclose(ck);
         if (!global.quiet) line.finish();
         signal(SIGINT, SIG_DFL);
