@@ -186,25 +186,31 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
     // ramp search's layouts carry droplets 3 times as far, so they cost 3 times as much here,
     // and its own kill test is in test_structure_search.cpp).
     write("few.json", R"({"optimizer": "path-guided", "robustness": {"starts": 5}})");
-    const std::string opts = "--objective single --evaluations 300 --config " + path("few.json");
+    // The sanitizer suite kills and resumes a 120-evaluation search at the same fractions.
+#ifdef DROPTORT_SANITIZED
+    constexpr long N = 120;
+#else
+    constexpr long N = 300;
+#endif
+    const std::string opts = "--objective single --evaluations " + std::to_string(N) + " --config " + path("few.json");
     ASSERT_EQ(run(search("full", opts)).code, 0);
     // Stopped by its budget, then continued.
     ASSERT_EQ(run(search("part", "--objective single --evaluations 50 --config " + path("few.json"))).code, 0);
-    ASSERT_EQ(run("search --quiet --out " + path("part") + " --resume --evaluations 300").code, 0)
+    ASSERT_EQ(run("search --quiet --out " + path("part") + " --resume --evaluations " + std::to_string(N)).code, 0)
         << slurp(path("stderr"));
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
     EXPECT_EQ(best("part")["best_evaluation"], best("full")["best_evaluation"]);
     EXPECT_EQ(trace("part"), trace("full"));
-    // Killed outright at several moments, then continued: once 1, 37, 100, 200 and 280
-    // evaluations are checkpointed (header line + records), and once all 300 are, while the
+    // Killed outright at several moments, then continued: once 1, N/8, N/3, 2N/3 and N - 20
+    // evaluations are checkpointed (header line + records), and once all N are, while the
     // held-out report and the outputs are being written (best.json may or may not exist
     // then, but is never half-written).
-    for (long at : {2, 38, 101, 201, 281, 301}) {
+    for (long at : {2L, N / 8 + 1, N / 3 + 1, 2 * N / 3 + 1, N - 19, N + 1}) {
         const std::string out = "kill" + std::to_string(at);
         const std::string ckpt = path(out + "/checkpoint.jsonl");
         const CliRun killed = run_and_signal_when(search(out, opts), [&] { return lines_in(ckpt) >= at; }, SIGKILL);
         ASSERT_EQ(killed.code, 128 + SIGKILL);
-        if (at < 301) {
+        if (at < N + 1) {
             ASSERT_FALSE(fs::exists(path(out + "/best.json"))) << "the run finished before the kill";
         } else if (fs::exists(path(out + "/best.json"))) {
             EXPECT_EQ(best(out)["value"], best("full")["value"]);  // complete if it is there at all

@@ -24,10 +24,10 @@ using nlohmann::json;
 using test::CliRun;
 namespace fs = std::filesystem;
 
-// The sanitizer suite runs every test below with half the budgets (the same code paths, at
-// about a tenth of the speed).
+// The sanitizer suite runs every test below with a third of the budgets (the same code paths,
+// at about a tenth of the speed).
 #ifdef DROPTORT_SANITIZED
-constexpr long kShrink = 2;
+constexpr long kShrink = 3;
 #else
 constexpr long kShrink = 1;
 #endif
