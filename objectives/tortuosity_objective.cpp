@@ -14,6 +14,8 @@ namespace droptort {
 namespace {
 // Random stream of a seed reserved for the objective's start offsets (stream 0 draws media).
 constexpr std::uint64_t kOffsetStream = 0x0ff5e7;
+// ... and the inlet starts' (its own stream, so adding them leaves the u_k as they were).
+constexpr std::uint64_t kInletOffsetStream = 0x1a1e7ull << 40;
 }  // namespace
 
 void ObjectiveSettings::validate() const {
@@ -25,6 +27,12 @@ void ObjectiveSettings::validate() const {
         bad("offsets", "must hold exactly 'starts' values");
     for (double u : offsets)
         if (!(std::isfinite(u) && u >= -1.0 && u <= 1.0)) bad("offsets", "values must be in [-1, 1]");
+    if (inlet_starts < 0 || inlet_starts > 4096) bad("inlet_starts", "must be an integer in [0, 4096]");
+    if (kind == "single" && inlet_starts > 0) bad("inlet_starts", "must be 0 with kind \"single\"");
+    if (!inlet_offsets.empty() && static_cast<int>(inlet_offsets.size()) != inlet_starts)
+        bad("inlet_offsets", "must hold exactly 'inlet_starts' values");
+    for (double v : inlet_offsets)
+        if (!(std::isfinite(v) && v >= 0.0 && v < 1.0)) bad("inlet_offsets", "values must be in [0, 1)");
     if (!std::isfinite(stuck_value)) bad("stuck_value", "must be finite");
     if (!(max_stuck_fraction >= 0.0 && max_stuck_fraction <= 1.0)) bad("max_stuck_fraction", "must be in [0, 1]");
     if (!(porosity_tolerance > 0.0 && porosity_tolerance <= 1.0)) bad("porosity_tolerance", "must be in (0, 1]");
@@ -50,19 +58,31 @@ TortuosityObjective::TortuosityObjective(Medium start, SimParams params, Objecti
         for (int k = 0; k < settings_.starts; ++k) settings_.offsets.push_back(rng.uniform(-1.0, 1.0));
     }
     for (double u : settings_.offsets) starts_.push_back(x0 + settings_.jitter * u);
+    if (settings_.inlet_offsets.empty()) {
+        RandomStream rng(seed, kInletOffsetStream);
+        for (int k = 0; k < settings_.inlet_starts; ++k) settings_.inlet_offsets.push_back(rng.uniform(0.0, 1.0));
+    }
+    const double w = base_.domain.width / std::max(1, settings_.inlet_starts);
+    for (int k = 0; k < settings_.inlet_starts; ++k)
+        starts_.push_back((k + settings_.inlet_offsets[static_cast<std::size_t>(k)]) * w);
 }
 
 nlohmann::json TortuosityObjective::settings() const {
-    return {{"kind", settings_.kind},
-            {"starts", settings_.starts},
-            {"jitter", settings_.jitter},
-            {"offsets", settings_.offsets},
-            {"stuck_value", settings_.stuck_value},
-            {"max_stuck_fraction", settings_.max_stuck_fraction},
-            {"porosity_tolerance", settings_.porosity_tolerance},
-            {"infeasible", settings_.infeasible},
-            {"penalty", settings_.penalty},
-            {"start_porosity", phi0_}};
+    nlohmann::json j = {{"kind", settings_.kind},
+                        {"starts", settings_.starts},
+                        {"jitter", settings_.jitter},
+                        {"offsets", settings_.offsets},
+                        {"stuck_value", settings_.stuck_value},
+                        {"max_stuck_fraction", settings_.max_stuck_fraction},
+                        {"porosity_tolerance", settings_.porosity_tolerance},
+                        {"infeasible", settings_.infeasible},
+                        {"penalty", settings_.penalty},
+                        {"start_porosity", phi0_}};
+    if (settings_.inlet_starts > 0) {  // absent otherwise: files of searches without them are as before
+        j["inlet_starts"] = settings_.inlet_starts;
+        j["inlet_offsets"] = settings_.inlet_offsets;
+    }
+    return j;
 }
 
 double TortuosityObjective::constraint(std::span<const double> layout) const {

@@ -1,7 +1,9 @@
 #pragma once
 // Droplet tortuosity of a grain layout (DESIGN §4): the paper's `single` objective (T of one
 // droplet started at the middle top) and the default `robust` one (mean T over K starts
-// x0 + ε u_k, offsets u_k drawn once per search: common random numbers).
+// x0 + ε u_k, offsets u_k drawn once per search: common random numbers), optionally with M
+// more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which
+// traps the droplets entering elsewhere than the middle pays for it in the search.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +20,8 @@ struct ObjectiveSettings {
     int starts = 8;                 // K, robust only
     double jitter = 1e-3;           // ε, robust only
     std::vector<double> offsets;    // u_k in [-1, 1]; empty: drawn from the seed
+    int inlet_starts = 0;           // M, robust only: starts across the width after the K above
+    std::vector<double> inlet_offsets;  // v_k in [0, 1); empty: drawn from the seed
     double stuck_value = 0.0;       // T a stuck start contributes to the robust mean
     double max_stuck_fraction = 0.25;  // robust: more stuck starts than this is infeasible
     double porosity_tolerance = 0.02;  // |phi - phi0| <= tol
@@ -40,7 +44,7 @@ public:
     double constraint(std::span<const double> layout) const override;
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const override;
 
-    // The droplet starts, in order: x0 + ε u_k (single: the middle).
+    // The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.
     const std::vector<double>& start_xs() const { return starts_; }
     double start_porosity() const { return phi0_; }
     const Medium& base() const { return base_; }

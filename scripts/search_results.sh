@@ -3,13 +3,14 @@
 # on five media (the embedded default medium, seeds 2 and 3 of the same generator, side walls, fine
 # grains r = 0.02), every run with the same wall-time budget on 2 threads, then a summary of the
 # held-out reports (experiments/plots/summarize_search.py: summary.md, summary.csv, best.png grid).
-# Usage: scripts/search_results.sh [SECONDS per run, default 600] [SEEDS, default "1 2 3 4 5"] [OUT, default results/search]
+# Usage: [METHODS="..."] [MEDIA="..."] scripts/search_results.sh [SECONDS per run, default 600] [SEEDS, default "1 2 3 4 5"] [OUT, default results/search]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
 seeds="${2:-1 2 3 4 5}"
 out="${3:-results/search}"
-methods="${METHODS:-path-guided beam map-elites chains-cmaes}"
+methods="${METHODS:-ramp-search path-guided beam map-elites chains-cmaes}"
+media="${MEDIA:-default seed2 seed3 walls fine}"  # e.g. MEDIA="default seed2"
 bash scripts/deps.sh python3-matplotlib
 bash scripts/build.sh release droptort
 D="${DROPTORT:-build/release/experiments/droptort}"  # DROPTORT=another binary (e.g. a copy kept while you rebuild)
@@ -19,7 +20,7 @@ $D generate --quiet --porosity 0.7 --seed 2 --out "$out/media/seed2.json"
 $D generate --quiet --porosity 0.7 --seed 3 --out "$out/media/seed3.json"
 $D generate --quiet --porosity 0.7 --seed 1 --walls --out "$out/media/walls.json"
 $D generate --quiet --porosity 0.7 --radius 0.02 --seed 1 --out "$out/media/fine.json"
-for medium in default seed2 seed3 walls fine; do
+for medium in $media; do
   for method in $methods; do
     for seed in $seeds; do
       dir="$out/$medium/$method/seed-$seed"

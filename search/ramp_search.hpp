@@ -14,8 +14,12 @@
 //      evaluations per elite;
 //   3. polish: the path-guided local search over the grains themselves for the rest of the
 //      budget, with the search's own porosity constraint (the given medium's, not the ramps').
+//      It raises the objective but fits the objective's own starts: 90 grain coordinates can
+//      steer a few dozen chaotic paths one by one, 15 ramp parameters cannot. Held out, the
+//      refined ramps alone did better (results/search/README.md), so the defaults and configs
+//      size phases 1 and 2 to the whole budget and the polish only takes what is left over.
 // The phases' sizes are settings, not shares of the budget, so that a search resumed with a
-// larger budget continues the one it was (the defaults fit `droptort search`'s default 2 000
+// larger budget continues the one it was (the defaults fill `droptort search`'s default 2 000
 // evaluations; experiments/configs/search-ramp-search.json sizes them for 10 minutes).
 // The decoded layouts are ordinary layouts of the search space, so the trace, best.json and
 // --resume are the evaluator's as for every optimizer. Over a space without grain coordinates
@@ -29,7 +33,7 @@ namespace droptort {
 struct RampSearchSettings {
     int max_ramps = 3;      // ramps per sampled layout: 1 ... max_ramps (uniform)
     long samples = 800;     // phase 1 evaluations
-    int elites = 2;         // samples refined in phase 2
+    int elites = 3;         // samples refined in phase 2 (800 + 3 x 400: the default 2 000 evaluations)
     long refine = 400;      // phase 2 evaluations per elite
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves

@@ -67,6 +67,7 @@ std::vector<std::pair<std::string, std::string>> hostile_files() {
         // search configs
         {"s_nan.json", R"({"objective": {"kind": "robust", "jitter": NaN}})"},
         {"s_starts0.json", R"({"objective": {"starts": 0}})"},
+        {"s_inlet_single.json", R"({"objective": {"kind": "single", "inlet_starts": 4}})"},
         {"s_jitter_inf.json", R"({"objective": {"jitter": 1e999}})"},
         {"s_eval0.json", R"({"budget": {"evaluations": 0}})"},
         {"s_seconds.json", R"({"budget": {"seconds": -1}})"},
@@ -173,6 +174,7 @@ const HostileCase kCases[] = {
     // search
     {"search --config {d}/s_nan.json --out {d}/out/s", "not valid JSON"},
     {"search --config {d}/s_starts0.json --out {d}/out/s", "objective.starts: must be an integer in [1, 4096]"},
+    {"search --config {d}/s_inlet_single.json --out {d}/out/s", "objective.inlet_starts: must be 0 with kind \"single\""},
     {"search --config {d}/s_jitter_inf.json --out {d}/out/s", "number overflow parsing '1e999'"},
     {"search --config {d}/s_eval0.json --out {d}/out/s", "budget.evaluations: must be an integer in [1, 1000000000]"},
     {"search --config {d}/s_seconds.json --out {d}/out/s", "budget.seconds: must be in [0, 1e7]"},

@@ -1,6 +1,6 @@
 // The committed parameter presets (experiments/params/) and the sweep configs that use them
 // load and validate; the default preset is SimParams' defaults, and a config that names a
-// preset file gets exactly that preset.
+// preset file gets exactly that preset. The committed search and compare configs load too.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -10,7 +10,9 @@
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
+#include "experiments/compare/compare_config.hpp"
 #include "experiments/output/file_io.hpp"
+#include "experiments/search/search_config.hpp"
 #include "experiments/sweep/sweep_config.hpp"
 
 namespace droptort {
@@ -64,6 +66,24 @@ TEST(Presets, EverySweepConfigLoadsAndTheConvergedOneUsesThePreset) {
     EXPECT_EQ(params_to_json(c.params), params_to_json(preset("converged.json")));
     ASSERT_EQ(c.variants.size(), 1u);
     EXPECT_EQ(params_to_json(c.variants[0].params), params_to_json(preset("default.json")));
+}
+
+TEST(Presets, EverySearchAndCompareConfigLoads) {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(kSource / "experiments" / "configs")) {
+        const std::string name = e.path().filename().string(), f = e.path().string();
+        if (name.rfind("search-", 0) == 0) {
+            EXPECT_NO_THROW(search_config_from_json(read_json_file(f, "config"), f)) << name;
+            ++n;
+        } else if (name.rfind("compare-", 0) == 0) {
+            EXPECT_NO_THROW(compare_config_from_json(read_json_file(f, "config"), f)) << name;
+            ++n;
+        }
+    }
+    EXPECT_GE(n, 8);
+    // The default search's objective sees the droplets that enter away from the middle.
+    const std::string f = (kSource / "experiments" / "configs" / "search-default.json").string();
+    EXPECT_GT(search_config_from_json(read_json_file(f, "config"), f).objective.inlet_starts, 0);
 }
 
 TEST(Presets, AParamsFileIsReadRelativeToTheConfigAndItsErrorsNameIt) {

@@ -192,6 +192,34 @@ TEST(Objective, RobustOffsetsAreCommonRandomNumbers) {
     EXPECT_EQ(a.evaluate(a.space().start).value, b.evaluate(b.space().start).value);
 }
 
+// The inlet starts come after the jitter starts, one in each strip of width W / M, and adding
+// them leaves the jitter starts as they were.
+TEST(Objective, InletStartsSpanTheWidthAfterTheJitterStarts) {
+    const Medium m = test::random_medium(0.7, 1);
+    ObjectiveSettings s;
+    s.starts = 3;
+    s.inlet_starts = 5;
+    const TortuosityObjective plain(m, SimParams{}, ObjectiveSettings{.starts = 3}, 7), mixed(m, SimParams{}, s, 7);
+    ASSERT_EQ(mixed.start_xs().size(), 8u);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(mixed.start_xs()[k], plain.start_xs()[k]);
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_GE(mixed.start_xs()[3 + k], k * 0.2);
+        EXPECT_LT(mixed.start_xs()[3 + k], (k + 1) * 0.2);
+    }
+    // The stored settings rebuild the same starts whatever the seed (a replay of best.json).
+    const nlohmann::json stored = mixed.settings();
+    ObjectiveSettings again = s;
+    again.offsets = stored["offsets"].get<std::vector<double>>();
+    again.inlet_offsets = stored["inlet_offsets"].get<std::vector<double>>();
+    EXPECT_EQ(TortuosityObjective(m, SimParams{}, again, 99).start_xs(), mixed.start_xs());
+    ObjectiveSettings bad = s;
+    bad.kind = "single";
+    EXPECT_THROW(bad.validate(), InputError);
+    bad = s;
+    bad.inlet_offsets = {0.5, 1.0, 0.0, 0.0, 0.0};
+    EXPECT_THROW(bad.validate(), InputError);
+}
+
 TEST(Robustness, HeldOutReportHasEveryLevel) {
     const auto levels = held_out_robustness(test::random_medium(0.8, 1), SimParams{}, RobustnessSettings{10, {1e-9, 1e-3}}, 1);
     ASSERT_EQ(levels.size(), 3u);  // two epsilons, then the inlet level

@@ -75,6 +75,18 @@ TEST_F(SearchCli, BestJsonReplaysBitForBit) {
     EXPECT_EQ(json::parse(slurp(path("r.json")))["tortuosity"].get<double>(), best("s")["tortuosity"].get<double>());
 }
 
+// The inlet starts are stored with the objective, so a replay simulates all K + M starts.
+TEST_F(SearchCli, BestJsonWithInletStartsReplaysBitForBit) {
+    write("i.json", R"({"objective": {"starts": 2, "inlet_starts": 3}, "optimizer": "local-search"})");
+    ASSERT_EQ(run(search("i", "--evaluations 12 --config " + path("i.json"))).code, 0);
+    const json o = best("i")["objective"]["settings"];
+    ASSERT_EQ(o["inlet_offsets"].size(), 3u);
+    const CliRun r = run("simulate --medium " + path("i/best.json") + " --replay");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("5 starts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
+}
+
 TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
     const CliRun r = run(search("t", "--objective single --evaluations 100000000 --time 1"));
     ASSERT_EQ(r.code, 0) << r.err;

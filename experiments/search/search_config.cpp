@@ -15,6 +15,8 @@ ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const st
     o.get("starts", s.starts);
     o.get("jitter", s.jitter);
     o.get("offsets", s.offsets);
+    o.get("inlet_starts", s.inlet_starts);
+    o.get("inlet_offsets", s.inlet_offsets);
     o.get("stuck_value", s.stuck_value);
     o.get("max_stuck_fraction", s.max_stuck_fraction);
     o.get("porosity_tolerance", s.porosity_tolerance);
@@ -40,7 +42,9 @@ nlohmann::json objective_settings_to_json(const ObjectiveSettings& s) {
                         {"porosity_tolerance", s.porosity_tolerance},
                         {"infeasible", s.infeasible},
                         {"penalty", s.penalty}};
+    if (s.inlet_starts > 0) j["inlet_starts"] = s.inlet_starts;
     if (!s.offsets.empty()) j["offsets"] = s.offsets;
+    if (!s.inlet_offsets.empty()) j["inlet_offsets"] = s.inlet_offsets;
     return j;
 }
 
