@@ -67,21 +67,25 @@ TortuosityObjective::TortuosityObjective(Medium start, SimParams params, Objecti
         starts_.push_back((k + settings_.inlet_offsets[static_cast<std::size_t>(k)]) * w);
 }
 
+nlohmann::json objective_settings_to_json(const ObjectiveSettings& s) {
+    nlohmann::json j = {{"kind", s.kind},
+                        {"starts", s.starts},
+                        {"jitter", s.jitter},
+                        {"stuck_value", s.stuck_value},
+                        {"max_stuck_fraction", s.max_stuck_fraction},
+                        {"porosity_tolerance", s.porosity_tolerance},
+                        {"infeasible", s.infeasible},
+                        {"penalty", s.penalty}};
+    if (s.inlet_starts > 0) j["inlet_starts"] = s.inlet_starts;
+    if (!s.offsets.empty()) j["offsets"] = s.offsets;
+    if (!s.inlet_offsets.empty()) j["inlet_offsets"] = s.inlet_offsets;
+    return j;
+}
+
+// The resolved settings (the constructor has drawn every offset), so a best.json replays them.
 nlohmann::json TortuosityObjective::settings() const {
-    nlohmann::json j = {{"kind", settings_.kind},
-                        {"starts", settings_.starts},
-                        {"jitter", settings_.jitter},
-                        {"offsets", settings_.offsets},
-                        {"stuck_value", settings_.stuck_value},
-                        {"max_stuck_fraction", settings_.max_stuck_fraction},
-                        {"porosity_tolerance", settings_.porosity_tolerance},
-                        {"infeasible", settings_.infeasible},
-                        {"penalty", settings_.penalty},
-                        {"start_porosity", phi0_}};
-    if (settings_.inlet_starts > 0) {  // absent otherwise: files of searches without them are as before
-        j["inlet_starts"] = settings_.inlet_starts;
-        j["inlet_offsets"] = settings_.inlet_offsets;
-    }
+    nlohmann::json j = objective_settings_to_json(settings_);
+    j["start_porosity"] = phi0_;
     return j;
 }
 

@@ -31,6 +31,10 @@ struct ObjectiveSettings {
     void validate() const;  // throws InputError naming the field
 };
 
+// The settings as a config's "objective" section: offsets and the inlet starts only where
+// given, so a config without them reads back the same.
+nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
+
 class TortuosityObjective final : public Objective {
 public:
     // 'start' is the starting layout (its porosity is phi0); offsets are drawn from 'seed'

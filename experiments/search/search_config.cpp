@@ -33,21 +33,6 @@ ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const st
     return s;
 }
 
-nlohmann::json objective_settings_to_json(const ObjectiveSettings& s) {
-    nlohmann::json j = {{"kind", s.kind},
-                        {"starts", s.starts},
-                        {"jitter", s.jitter},
-                        {"stuck_value", s.stuck_value},
-                        {"max_stuck_fraction", s.max_stuck_fraction},
-                        {"porosity_tolerance", s.porosity_tolerance},
-                        {"infeasible", s.infeasible},
-                        {"penalty", s.penalty}};
-    if (s.inlet_starts > 0) j["inlet_starts"] = s.inlet_starts;
-    if (!s.offsets.empty()) j["offsets"] = s.offsets;
-    if (!s.inlet_offsets.empty()) j["inlet_offsets"] = s.inlet_offsets;
-    return j;
-}
-
 SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
     SearchConfig c;

@@ -46,9 +46,9 @@ void apply_budget_defaults(SearchConfig& c);
 // applies apply_budget_defaults.
 SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json search_config_to_json(const SearchConfig& c);
-// The "objective" section alone (also stored in a best.json); validated.
+// The "objective" section alone (also stored in a best.json); validated. Its writer,
+// objective_settings_to_json, is beside ObjectiveSettings (objectives/tortuosity_objective.hpp).
 ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path);
-nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
 // The embedded default medium: overlapping discs, r = 0.05, target porosity 0.7, seed 1.
 Medium default_medium();
 // The config's medium (file paths relative to the working directory).
