@@ -85,6 +85,13 @@ TEST_F(SearchCli, BestJsonWithInletStartsReplaysBitForBit) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("5 starts"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
+    // The same search from flags alone: the same objective, so the same result.
+    ASSERT_EQ(run(search("f", "--evaluations 12 --optimizer local-search --starts 2 --inlet-starts 3")).code, 0);
+    EXPECT_EQ(best("f")["objective"]["settings"], o);
+    EXPECT_EQ(best("f")["value"], best("i")["value"]);
+    // A flag overrides the config's M, with offsets drawn for the new M.
+    ASSERT_EQ(run(search("g", "--evaluations 2 --config " + path("i.json") + " --inlet-starts 1")).code, 0);
+    EXPECT_EQ(best("g")["objective"]["settings"]["inlet_offsets"].size(), 1u);
 }
 
 TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
@@ -143,6 +150,7 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
     expect_one_line_error(run("search --optimizer random-search" + resume), "--optimizer: differs");
     expect_one_line_error(run("search --starts 3" + resume), "--starts: differs from the saved search (saved 8, given 3)");
     expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: differs from the saved search (saved 0.001, given 0.01)");
+    expect_one_line_error(run("search --inlet-starts 2" + resume), "--inlet-starts: differs from the saved search (saved 0, given 2)");
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("other.json")).code, 0);
     expect_one_line_error(run("search --medium " + path("other.json") + resume), "--medium: gives another medium");
     write("batch3.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 3},
@@ -160,7 +168,7 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
                           "--config: differs from the saved search at objective.kind");
     ASSERT_EQ(run("search --quiet --medium " + path("m.json") + " " + opts + resume).code, 0) << slurp(path("stderr"));
     // Equal values pass, budget flags extend (the search is complete at 30: nothing to add).
-    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001" + resume).code, 0) << slurp(path("stderr"));
+    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001 --inlet-starts 0" + resume).code, 0) << slurp(path("stderr"));
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
 }
 

@@ -42,6 +42,7 @@ struct SearchFlags {
     double seconds = -1.0;
     int starts = 0;
     double jitter = -1.0;
+    int inlet_starts = -1;  // -1: not given
     std::uint64_t seed = 0;
     bool seed_given = false;
     bool resume = false;
@@ -56,9 +57,13 @@ SearchConfig config_from_flags(const SearchFlags& f) {
     if (!f.objective.empty()) c.objective.kind = f.objective;
     if (f.starts) c.objective.starts = f.starts;
     if (f.jitter >= 0.0) c.objective.jitter = f.jitter;
+    if (f.inlet_starts >= 0) c.objective.inlet_starts = f.inlet_starts;
     if (f.seed_given) c.seed = f.seed;
     if (f.starts && !c.objective.offsets.empty() && static_cast<int>(c.objective.offsets.size()) != f.starts)
         c.objective.offsets.clear();
+    // Offsets a config stores for another M are drawn afresh, as the K offsets above.
+    if (f.inlet_starts >= 0 && static_cast<int>(c.objective.inlet_offsets.size()) != f.inlet_starts)
+        c.objective.inlet_offsets.clear();
     return c;
 }
 
@@ -122,6 +127,8 @@ SearchConfig resume_config(const SearchFlags& f, const fs::path& out) {
         throw differs("--starts", std::to_string(c.objective.starts), std::to_string(f.starts));
     if (f.jitter >= 0.0 && f.jitter != c.objective.jitter)
         throw differs("--jitter", number_text(c.objective.jitter), number_text(f.jitter));
+    if (f.inlet_starts >= 0 && f.inlet_starts != c.objective.inlet_starts)
+        throw differs("--inlet-starts", std::to_string(c.objective.inlet_starts), std::to_string(f.inlet_starts));
     if (f.seed_given && f.seed != c.seed) throw differs("--seed", std::to_string(c.seed), std::to_string(f.seed));
     if (!f.config.empty() || !f.medium.empty()) {
         // What --config and the flags given resolve to must be the saved search: a flag the
@@ -165,7 +172,9 @@ SearchConfig resolve_config(const SearchFlags& f, const fs::path& out) {
         c.objective.validate();
     } catch (const InputError& e) {
         const std::string flag = e.field() == "kind" ? "--objective" : e.field() == "starts" ? "--starts"
-                                 : e.field() == "jitter" ? "--jitter" : "objective." + e.field();
+                                 : e.field() == "jitter" ? "--jitter"
+                                 : e.field() == "inlet_starts" && f.inlet_starts >= 0 ? "--inlet-starts"
+                                                                                      : "objective." + e.field();
         throw e.renamed(flag);
     }
     return c;
@@ -209,6 +218,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--objective", f->objective, "single (the paper's, one start) or robust (default)");
     cmd->add_option("--starts", f->starts, "Robust objective: droplet starts K")->check(CLI::Range(1, 4096));
     cmd->add_option("--jitter", f->jitter, "Robust objective: start jitter epsilon")->check(CLI::Range(0.0, 0.5));
+    cmd->add_option("--inlet-starts", f->inlet_starts,
+                    "Robust objective: M more starts across the whole top width (default 0)")
+        ->check(CLI::Range(0, 4096));
     cmd->add_option("--seed", f->seed, "Seed of the search (offsets, optimizer)")->each([f](const std::string&) {
         f->seed_given = true;
     });
