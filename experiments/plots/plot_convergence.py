@@ -8,8 +8,8 @@ convergence-*.json and fig4-converged.json):
   DIR/convergence.csv every (run, variant, porosity): T ± SE and the paired differences
   DIR/fig4_shifted.csv the committed default Fig. 4 (DIR/../summary.json) moved by the paired
                       shift converged - default per porosity, and its fit
-Usage: plot_convergence.py DIR   (DIR holds the sweep folders dt/, fine/, variants/,
-fig4-dt2.5e-6/, fig4/: whichever exist)"""
+Usage: plot_convergence.py DIR   (DIR holds the sweep folders dt/, fine/, variants/, replicate/,
+finest/, fig4-dt2.5e-6/, fig4/: whichever exist; pool_convergence.py pools the dt ladders)"""
 import csv
 import json
 import os
@@ -44,7 +44,8 @@ def dt_plot(runs, out):
     ladders = [(n, r) for n, r in runs if r["variants"]["richardson"]]
     phis = [x["target_porosity"] for x in ladders[0][1]["variants"]["richardson"]]
     fig, axes = plt.subplots(1, len(phis), figsize=(3.3 * len(phis), 3.8), sharey=True)
-    styles = {"dt": ("k", "o"), "fine": ("tab:green", "D"), "variants": ("tab:purple", "v")}
+    styles = {"dt": ("k", "o"), "fine": ("tab:green", "D"), "variants": ("tab:purple", "v"),
+              "replicate": ("tab:orange", "s"), "finest": ("tab:red", "P")}
     for k, (name, run) in enumerate(ladders):
         colour, marker = styles.get(name, ("0.4", "x"))
         by_name = {v["name"]: v for v in run["variants"]["list"]}
@@ -202,14 +203,14 @@ def table(runs, out):
 
 def main():
     out = sys.argv[1]
-    runs = [(n, s) for n in ("dt", "fine", "variants", "fig4-dt2.5e-6", "fig4")
+    runs = [(n, s) for n in ("dt", "fine", "variants", "replicate", "finest", "fig4-dt2.5e-6", "fig4")
             if (s := summary(os.path.join(out, n))) and "variants" in s]
     table(runs, out)
     named = dict(runs)
     ladders = [(n, s) for n, s in runs if not n.startswith("fig4") and s["variants"]["richardson"]]
     if ladders:
         dt_plot(ladders, out)
-    variants_plot([(n, s) for n, s in runs if not n.startswith("fig4")], out)
+    variants_plot([(n, s) for n, s in runs if n in ("dt", "fine", "variants")], out)  # the others: dt only
     if "fig4" in named:
         full = os.path.join(out, "..", "summary.json")  # the committed 200 x 200 default Fig. 4
         x = None
