@@ -13,7 +13,9 @@ Per porosity and every triple of consecutive dt levels (ratio 2) that some media
   T0 = 2 T(h) - T(2h), and each level's paired distance T - T0, with SEs from a bootstrap over
   those media (the same resample at every level, so the pairing is kept). The definitions are
   the sweep's (experiments/sweep/convergence.cpp); on one run the point estimates equal its
-  variants/table.csv and variants/richardson.csv.
+  variants/table.csv, and its variants/richardson.csv wherever the sweep's whole ladder and the
+  triple hold the same media (the sweep drops a medium without exits at any of its levels, this
+  script only at the triple's).
 
 Usage: pool_convergence.py OUT RUN [RUN ...]
   RUN: a sweep folder with variants (its summary.json and variants/media.csv). Writes
