@@ -136,8 +136,7 @@ def richardson_table(pooled, replicates=REPLICATES, seed=BOOTSTRAP_SEED):
             order, limit = order_and_limit(*means)
             picks = rng.integers(0, len(common), size=(replicates, len(common)))
             bm = v[:, picks].mean(axis=2)  # levels x replicates
-            b_order = np.array([order_and_limit(*bm[:, b])[0] for b in range(replicates)])
-            b_limit = 2.0 * bm[2] - bm[1]
+            b_order, b_limit = np.array([order_and_limit(*bm[:, b]) for b in range(replicates)]).T
             defined = np.isfinite(b_order)
             rows.append({"target_porosity": phi, "dt_coarse": triple[0], "dt_mid": triple[1], "dt_fine": triple[2],
                          "media": len(common), "t_coarse": means[0], "t_mid": means[1], "t_fine": means[2],
