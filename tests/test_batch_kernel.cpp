@@ -238,9 +238,16 @@ TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
 }
 
 TEST(BatchKernel, ThreadCountAndLaneWidthDoNotChangeAnyResult) {
-    // 300 starts: several blocks per call, lanes refilled many times, blocks compacted.
+    // 300 starts (160 in the sanitizer suite, at a tenth of the speed): several blocks per call
+    // at every lane width (a block holds 4 starts per lane: 128 at 32 lanes), lanes refilled
+    // many times, blocks compacted.
+#ifdef DROPTORT_SANITIZED
+    constexpr int kStarts = 160;
+#else
+    constexpr int kStarts = 300;
+#endif
     const Medium m = test::random_medium(0.7, 3, 0.03);
-    std::vector<double> x0 = spread(300, 0.001, 0.999);
+    std::vector<double> x0 = spread(kStarts, 0.001, 0.999);
     std::vector<std::vector<DropletResult>> runs;
     for (int threads : {1, 2}) {
         tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);

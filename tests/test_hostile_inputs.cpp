@@ -198,6 +198,7 @@ const HostileCase kCases[] = {
     {"search --starts 0 --out {d}/out/s", "--starts"},
     {"search --jitter 1e999 --out {d}/out/s", "--jitter"},
     {"search --inlet-starts 5000 --out {d}/out/s", "--inlet-starts"},
+    {"search --held-out-starts 0 --out {d}/out/s", "--held-out-starts"},
     {"search --objective single --inlet-starts 2 --out {d}/out/s", "--inlet-starts: must be 0 with kind \"single\""},
     {"search --time -1 --out {d}/out/s", "--time"},
     {"search --medium {d}/m.json --out {d}/a_file/s", "--out: cannot create folder"},

@@ -244,7 +244,7 @@ class PagmoCli : public test::CliTest {};
 
 TEST_F(PagmoCli, BestJsonOfAPagmoRunReplaysBitForBit) {
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("m.json")).code, 0);
-    write("cfg.json", R"({"optimizer": "pagmo:sade", "optimizer_settings": {"population": 8}})");
+    write("cfg.json", R"({"optimizer": "pagmo:sade", "optimizer_settings": {"population": 8}, "robustness": {"starts": 5}})");
     const test::CliRun s = run("search --quiet --medium " + path("m.json") + " --config " + path("cfg.json") +
                                " --evaluations 40 --starts 3 --out " + path("s"));
     ASSERT_EQ(s.code, 0) << s.err;
@@ -264,7 +264,7 @@ TEST_F(PagmoCli, KilledRunsResumeToTheUninterruptedResult) {
     for (const char* settings : {R"("pagmo:cmaes", "optimizer_settings": {"islands": 2})",
                                  R"("pagmo:pso_gen", "optimizer_settings": {})"}) {
         write("cfg.json", std::string(R"({"optimizer": )") + settings +
-                              R"(, "objective": {"kind": "single"}, "budget": {"evaluations": 300}})");
+                              R"(, "objective": {"kind": "single"}, "budget": {"evaluations": 300}, "robustness": {"starts": 5}})");
         const std::string opts = "search --quiet --medium " + path("m.json") + " --config " + path("cfg.json") + " --out ";
         ASSERT_EQ(run(opts + path("full")).code, 0) << slurp(path("stderr"));
         const std::string ckpt = path("k/checkpoint.jsonl");

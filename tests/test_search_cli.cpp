@@ -42,7 +42,7 @@ protected:
 };
 
 TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
-    const std::string opts = "--evaluations 30 --starts 4 --config " + path("cfg.json");
+    const std::string opts = "--evaluations 30 --starts 4 --held-out-starts 5 --config " + path("cfg.json");
     write("cfg.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 3}})");
     ASSERT_EQ(run(search("a", opts + " --threads 1")).code, 0) << slurp(path("stderr"));
     ASSERT_EQ(run(search("b", opts + " --threads 2")).code, 0);
@@ -58,13 +58,14 @@ TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
     EXPECT_EQ(b["robustness"][2]["epsilon"].get<double>(), 1e-3);
     EXPECT_EQ(b["robustness"][3]["level"], "inlet");
     EXPECT_TRUE(b["robustness"][3]["epsilon"].is_null());
-    EXPECT_EQ(b["robustness"][3]["starts"].get<int>(), 50);
+    EXPECT_EQ(b["robustness"][3]["starts"].get<int>(), 5);  // --held-out-starts
     EXPECT_EQ(b["evaluations"].get<long>(), 30);
     EXPECT_TRUE(fs::exists(path("a/accepted.png")));
 }
 
 TEST_F(SearchCli, BestJsonReplaysBitForBit) {
     ASSERT_EQ(run(search("s", "--evaluations 25 --starts 3")).code, 0);
+    for (const json& level : best("s")["robustness"]) EXPECT_EQ(level["starts"].get<int>(), 50);  // the default N
     const CliRun r = run("simulate --medium " + path("s/best.json") + " --replay");
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("stored tortuosity"), std::string::npos) << r.out;
@@ -77,7 +78,9 @@ TEST_F(SearchCli, BestJsonReplaysBitForBit) {
 
 // The inlet starts are stored with the objective, so a replay simulates all K + M starts.
 TEST_F(SearchCli, BestJsonWithInletStartsReplaysBitForBit) {
-    write("i.json", R"({"objective": {"starts": 2, "inlet_starts": 3}, "optimizer": "local-search"})");
+    // A 3-start held-out report (its size is not what this test is about).
+    write("i.json", R"({"objective": {"starts": 2, "inlet_starts": 3}, "optimizer": "local-search",
+                        "robustness": {"starts": 3}})");
     ASSERT_EQ(run(search("i", "--evaluations 12 --config " + path("i.json"))).code, 0);
     const json o = best("i")["objective"]["settings"];
     ASSERT_EQ(o["inlet_offsets"].size(), 3u);
@@ -86,7 +89,7 @@ TEST_F(SearchCli, BestJsonWithInletStartsReplaysBitForBit) {
     EXPECT_NE(r.out.find("5 starts"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("identical"), std::string::npos) << r.out;
     // The same search from flags alone: the same objective, so the same result.
-    ASSERT_EQ(run(search("f", "--evaluations 12 --optimizer local-search --starts 2 --inlet-starts 3")).code, 0);
+    ASSERT_EQ(run(search("f", "--evaluations 12 --optimizer local-search --starts 2 --inlet-starts 3 --held-out-starts 3")).code, 0);
     EXPECT_EQ(best("f")["objective"]["settings"], o);
     EXPECT_EQ(best("f")["value"], best("i")["value"]);
     // A flag overrides the config's M, with offsets drawn for the new M.
@@ -103,24 +106,25 @@ TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
 
 TEST_F(SearchCli, TimeAloneIsAWallTimeBudgetWithoutAnEvaluationLimit) {
     // --time alone: no evaluation budget (not the default 2000), so the time stops it.
-    const CliRun r = run(search("t", "--objective single --time 1"));
+    // 2-start held-out reports: the budgets are what this test is about.
+    const CliRun r = run(search("t", "--objective single --time 1 --held-out-starts 2"));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(best("t")["stop_reason"], "time");
     const json saved = json::parse(slurp(path("t/config.json")));
     EXPECT_EQ(saved["budget"]["evaluations"].get<long>(), 1000000000L);
     EXPECT_EQ(saved["budget"]["seconds"].get<double>(), 1.0);
     // The same from a config's budget.seconds.
-    write("time.json", R"({"budget": {"seconds": 1}, "objective": {"kind": "single"}})");
+    write("time.json", R"({"budget": {"seconds": 1}, "objective": {"kind": "single"}, "robustness": {"starts": 2}})");
     ASSERT_EQ(run(search("tc", "--config " + path("time.json"))).code, 0) << slurp(path("stderr"));
     EXPECT_EQ(json::parse(slurp(path("tc/config.json")))["budget"]["evaluations"].get<long>(), 1000000000L);
     // Both given: whichever comes first (here the evaluations), from flags or a config.
-    ASSERT_EQ(run(search("both", "--objective single --evaluations 4 --time 1000")).code, 0);
+    ASSERT_EQ(run(search("both", "--objective single --evaluations 4 --time 1000 --held-out-starts 2")).code, 0);
     EXPECT_EQ(best("both")["stop_reason"], "evaluations");
     EXPECT_EQ(best("both")["evaluations"].get<long>(), 4);
-    write("both.json", R"({"budget": {"seconds": 1000, "evaluations": 3}, "objective": {"kind": "single"}})");
+    write("both.json", R"({"budget": {"seconds": 1000, "evaluations": 3}, "objective": {"kind": "single"}, "robustness": {"starts": 2}})");
     ASSERT_EQ(run(search("bothc", "--config " + path("both.json"))).code, 0);
     EXPECT_EQ(best("bothc")["evaluations"].get<long>(), 3);
-    write("evals.json", R"({"budget": {"evaluations": 3}, "objective": {"kind": "single"}})");
+    write("evals.json", R"({"budget": {"evaluations": 3}, "objective": {"kind": "single"}, "robustness": {"starts": 2}})");
     ASSERT_EQ(run(search("mixed", "--config " + path("evals.json") + " --time 1000")).code, 0);
     EXPECT_EQ(best("mixed")["evaluations"].get<long>(), 3);
     // Without a time budget the default stays 2000.
@@ -151,6 +155,8 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
     expect_one_line_error(run("search --starts 3" + resume), "--starts: differs from the saved search (saved 8, given 3)");
     expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: differs from the saved search (saved 0.001, given 0.01)");
     expect_one_line_error(run("search --inlet-starts 2" + resume), "--inlet-starts: differs from the saved search (saved 0, given 2)");
+    expect_one_line_error(run("search --held-out-starts 4" + resume),
+                          "--held-out-starts: differs from the saved search (saved 3, given 4)");
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("other.json")).code, 0);
     expect_one_line_error(run("search --medium " + path("other.json") + resume), "--medium: gives another medium");
     write("batch3.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 3},
@@ -168,8 +174,17 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
                           "--config: differs from the saved search at objective.kind");
     ASSERT_EQ(run("search --quiet --medium " + path("m.json") + " " + opts + resume).code, 0) << slurp(path("stderr"));
     // Equal values pass, budget flags extend (the search is complete at 30: nothing to add).
-    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001 --inlet-starts 0" + resume).code, 0) << slurp(path("stderr"));
+    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001 --inlet-starts 0 --held-out-starts 3" + resume).code, 0)
+        << slurp(path("stderr"));
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
+    // --held-out-starts is the config's robustness.starts: the same search from the flag gives
+    // the same best.json, held-out report included.
+    write("few_flag.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 2}})");
+    ASSERT_EQ(run(search("flag", "--objective single --seed 5 --optimizer local-search --held-out-starts 3 --evaluations 30 "
+                                 "--config " + path("few_flag.json"))).code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(best("flag")["robustness"], best("full")["robustness"]);
+    EXPECT_EQ(best("flag")["robustness"][0]["starts"], 3);
+    EXPECT_EQ(best("flag")["value"], best("full")["value"]);
 }
 
 TEST_F(SearchCli, CtrlCInTheRobustSearchExitsPromptlyWithAValidBest) {
@@ -246,7 +261,7 @@ TEST_F(SearchCli, ResumedSearchEqualsAnUninterruptedOne) {
 TEST_F(SearchCli, KilledMultiStartNloptResumesToTheSameResult) {
     // Multi-start runs checkpoint each evaluation as it happens, from their own threads.
     write("ms.json", R"({"optimizer": "nlopt:LN_SBPLX", "optimizer_settings": {"starts": 2},
-                         "objective": {"kind": "single"}, "budget": {"evaluations": 400}})");
+                         "objective": {"kind": "single"}, "budget": {"evaluations": 400}, "robustness": {"starts": 5}})");
     ASSERT_EQ(run(search("full", "--config " + path("ms.json"))).code, 0);
     const std::string ckpt = path("k/checkpoint.jsonl");
     const CliRun killed =

@@ -24,8 +24,8 @@ using nlohmann::json;
 using test::CliRun;
 namespace fs = std::filesystem;
 
-// The sanitizer suite runs every test below with a third of the budgets (the same code paths,
-// at about a tenth of the speed).
+// The sanitizer suite runs every test below with a third of the budgets and of the held-out
+// starts (the same code paths, at about a tenth of the speed).
 #ifdef DROPTORT_SANITIZED
 constexpr long kShrink = 3;
 #else
@@ -59,8 +59,8 @@ protected:
     // A config file for method m with a budget and a small held-out report.
     std::string config(const Method& m, long evaluations, const std::string& extra = "") const {
         const std::string file = m.name + "-" + std::to_string(evaluations) + ".json";
-        write(file, "{" + m.config + R"(, "objective": {"starts": 4}, "robustness": {"starts": 10},
-                   "budget": {"evaluations": )" + std::to_string(evaluations) + "}" + extra + "}");
+        write(file, "{" + m.config + R"(, "objective": {"starts": 4}, "robustness": {"starts": )" + std::to_string(10 / kShrink) +
+                          R"(}, "budget": {"evaluations": )" + std::to_string(evaluations) + "}" + extra + "}");
         return path(file);
     }
     std::string search(const std::string& out, const std::string& cfg, const std::string& extra = "") const {

@@ -43,6 +43,7 @@ struct SearchFlags {
     int starts = 0;
     double jitter = -1.0;
     int inlet_starts = -1;  // -1: not given
+    int held_out_starts = 0;  // 0: not given
     std::uint64_t seed = 0;
     bool seed_given = false;
     bool resume = false;
@@ -58,6 +59,7 @@ SearchConfig config_from_flags(const SearchFlags& f) {
     if (f.starts) c.objective.starts = f.starts;
     if (f.jitter >= 0.0) c.objective.jitter = f.jitter;
     if (f.inlet_starts >= 0) c.objective.inlet_starts = f.inlet_starts;
+    if (f.held_out_starts) c.robustness.starts = f.held_out_starts;
     if (f.seed_given) c.seed = f.seed;
     if (f.starts && !c.objective.offsets.empty() && static_cast<int>(c.objective.offsets.size()) != f.starts)
         c.objective.offsets.clear();
@@ -129,6 +131,8 @@ SearchConfig resume_config(const SearchFlags& f, const fs::path& out) {
         throw differs("--jitter", number_text(c.objective.jitter), number_text(f.jitter));
     if (f.inlet_starts >= 0 && f.inlet_starts != c.objective.inlet_starts)
         throw differs("--inlet-starts", std::to_string(c.objective.inlet_starts), std::to_string(f.inlet_starts));
+    if (f.held_out_starts && f.held_out_starts != c.robustness.starts)
+        throw differs("--held-out-starts", std::to_string(c.robustness.starts), std::to_string(f.held_out_starts));
     if (f.seed_given && f.seed != c.seed) throw differs("--seed", std::to_string(c.seed), std::to_string(f.seed));
     if (!f.config.empty() || !f.medium.empty()) {
         // What --config and the flags given resolve to must be the saved search: a flag the
@@ -221,6 +225,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--inlet-starts", f->inlet_starts,
                     "Robust objective: M more starts across the whole top width (default 0)")
         ->check(CLI::Range(0, 4096));
+    cmd->add_option("--held-out-starts", f->held_out_starts,
+                    "Held-out report: N fresh starts per level (robustness.starts, default 50)")
+        ->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", f->seed, "Seed of the search (offsets, optimizer)")->each([f](const std::string&) {
         f->seed_given = true;
     });
