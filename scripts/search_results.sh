@@ -40,4 +40,4 @@ for medium in $media; do
     done
   done
 done
-python3 experiments/plots/summarize_search.py "$out"
+/usr/bin/python3 experiments/plots/summarize_search.py "$out"  # Debian's, with python3-matplotlib

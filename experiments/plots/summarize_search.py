@@ -18,7 +18,20 @@ def level(b, name, eps=None):
     return None
 
 
+def written(path):
+    """A temporary file beside path; os.replace(tmp, path) then publishes it whole."""
+    return path + ".tmp" + os.path.splitext(path)[1]
+
+
+def fail(message):
+    """Bad input: one line on stderr, exit code 2, nothing written."""
+    print("summarize_search: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
 def main(root):
+    if not os.path.isdir(root):
+        fail("cannot read folder '%s'" % root)
     rows, failures = [], []
     for medium in sorted(os.listdir(root)):
         mdir = os.path.join(root, medium)
@@ -42,11 +55,13 @@ def main(root):
                              "stuck_inlet": inlet["stuck_fraction"] if inlet else float("nan"),
                              "png": os.path.join(medium, method, run, "best.png")})
     if not rows:
-        sys.exit("summarize_search: no best.json under " + root)
-    with open(os.path.join(root, "summary.csv"), "w", newline="") as f:
+        fail("no best.json under " + root)
+    path = os.path.join(root, "summary.csv")
+    with open(written(path), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "png"], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
+    os.replace(written(path), path)
     groups = {}
     for r in rows:
         groups.setdefault((r["medium"], r["method"]), []).append(r)
@@ -62,7 +77,10 @@ def main(root):
     if failures:
         lines += ["", "Runs that ended without a feasible layout (exit 1, their trace.csv kept):", ""]
         lines += ["- " + f for f in failures]
-    open(os.path.join(root, "summary.md"), "w").write("\n".join(lines) + "\n")
+    path = os.path.join(root, "summary.md")
+    with open(written(path), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(written(path), path)
     print("\n".join(lines))
     try:
         import matplotlib
@@ -86,7 +104,9 @@ def main(root):
             ax.set_title("%s / %s\nheld-out %.2f (inlet %.2f)" % (medium, method, top["heldout_1e-3"], top["heldout_inlet"]),
                          fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(root, "summary.png"), dpi=110)
+    path = os.path.join(root, "summary.png")
+    fig.savefig(written(path), dpi=110)
+    os.replace(written(path), path)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,72 @@
+"""experiments/plots/summarize_search.py: the summary of results/search/ (issue 12), on copies
+of committed runs."""
+import csv
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(ROOT, "experiments", "plots", "summarize_search.py")
+RUNS = os.path.join(ROOT, "results", "search", "default")
+
+
+def run(folder):
+    return subprocess.run([sys.executable, SCRIPT, str(folder)], capture_output=True, text=True)
+
+
+def held_out(best, level, eps=None):
+    for l in best["robustness"]:
+        if l.get("level", "epsilon") == level and (eps is None or l["epsilon"] == eps):
+            return l
+    raise KeyError(level)
+
+
+def test_summary_holds_every_run_its_medians_and_the_failures(tmp_path):
+    for method in ("ramp-search", "map-elites"):
+        shutil.copytree(os.path.join(RUNS, method), tmp_path / "default" / method)
+    (tmp_path / "walls" / "beam" / "seed-1").mkdir(parents=True)
+    (tmp_path / "walls" / "beam" / "seed-1" / "FAILED").write_text("droptort: failed: no feasible layout\n")
+    (tmp_path / "media").mkdir()  # the media folder is not a medium's results
+    r = run(tmp_path)
+    assert r.returncode == 0, r.stderr
+
+    with open(tmp_path / "summary.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    bests = {}
+    for method in ("ramp-search", "map-elites"):
+        for seed_dir in sorted(os.listdir(tmp_path / "default" / method)):
+            with open(tmp_path / "default" / method / seed_dir / "best.json") as f:
+                bests[(method, seed_dir)] = json.load(f)
+    assert len(rows) == len(bests)
+    by_method = {}
+    for row in rows:
+        b = bests[(row["method"], "seed-" + row["seed"])]
+        assert row["medium"] == "default"
+        assert float(row["heldout_1e-3"]) == held_out(b, "epsilon", 1e-3)["mean"]
+        assert float(row["stuck_1e-3"]) == held_out(b, "epsilon", 1e-3)["stuck_fraction"]
+        assert float(row["heldout_inlet"]) == held_out(b, "inlet")["mean"]
+        assert int(row["evaluations"]) == b["evaluations"]
+        by_method.setdefault(row["method"], []).append(float(row["heldout_1e-3"]))
+
+    md = (tmp_path / "summary.md").read_text()
+    h = by_method["ramp-search"]
+    assert len(h) >= 2  # the committed runs: several seeds, so the median is not the best
+    line = next(l for l in md.splitlines() if l.startswith("| default | ramp-search |"))
+    assert "| %d |" % len(h) in line
+    assert "%.3f, %.3f" % (statistics.median(h), max(h)) in line
+    assert "walls / beam / seed-1: droptort: failed: no feasible layout" in md
+    assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]  # written whole, then renamed
+
+
+def test_no_runs_is_an_error_and_writes_nothing(tmp_path):
+    (tmp_path / "media").mkdir()
+    r = run(tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == "summarize_search: no best.json under %s" % tmp_path
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["media"]
+    r = run(tmp_path / "missing")
+    assert r.returncode == 2
+    assert "cannot read folder" in r.stderr and len(r.stderr.strip().splitlines()) == 1
