@@ -65,7 +65,8 @@ TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
 
 TEST_F(SearchCli, BestJsonReplaysBitForBit) {
     ASSERT_EQ(run(search("s", "--evaluations 25 --starts 3")).code, 0);
-    for (const json& level : best("s")["robustness"]) EXPECT_EQ(level["starts"].get<int>(), 50);  // the default N
+    const json s = best("s");
+    for (const json& level : s["robustness"]) EXPECT_EQ(level["starts"].get<int>(), 50);  // the default N
     const CliRun r = run("simulate --medium " + path("s/best.json") + " --replay");
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("stored tortuosity"), std::string::npos) << r.out;
