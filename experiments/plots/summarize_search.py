@@ -4,6 +4,7 @@ seed's best.json (mean T with stuck starts as 0 and stuck fraction at eps = 1e-3
 inlet), the objective's own value beside them, and a picture grid of the best layouts.
 
 Usage: summarize_search.py DIR   (writes DIR/summary.csv, DIR/summary.md, DIR/summary.png)"""
+import contextlib
 import csv
 import json
 import os
@@ -18,9 +19,12 @@ def level(b, name, eps=None):
     return None
 
 
-def written(path):
-    """A temporary file beside path; os.replace(tmp, path) then publishes it whole."""
-    return path + ".tmp" + os.path.splitext(path)[1]
+@contextlib.contextmanager
+def published(path):
+    """A temporary file beside path to write; once written it replaces path whole."""
+    tmp = path + ".tmp" + os.path.splitext(path)[1]
+    yield tmp
+    os.replace(tmp, path)
 
 
 def fail(message):
@@ -56,12 +60,10 @@ def main(root):
                              "png": os.path.join(medium, method, run, "best.png")})
     if not rows:
         fail("no best.json under " + root)
-    path = os.path.join(root, "summary.csv")
-    with open(written(path), "w", newline="") as f:
+    with published(os.path.join(root, "summary.csv")) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "png"], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    os.replace(written(path), path)
     groups = {}
     for r in rows:
         groups.setdefault((r["medium"], r["method"]), []).append(r)
@@ -77,10 +79,8 @@ def main(root):
     if failures:
         lines += ["", "Runs that ended without a feasible layout (exit 1, their trace.csv kept):", ""]
         lines += ["- " + f for f in failures]
-    path = os.path.join(root, "summary.md")
-    with open(written(path), "w") as f:
+    with published(os.path.join(root, "summary.md")) as tmp, open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
-    os.replace(written(path), path)
     print("\n".join(lines))
     try:
         import matplotlib
@@ -104,9 +104,8 @@ def main(root):
             ax.set_title("%s / %s\nheld-out %.2f (inlet %.2f)" % (medium, method, top["heldout_1e-3"], top["heldout_inlet"]),
                          fontsize=8)
     fig.tight_layout()
-    path = os.path.join(root, "summary.png")
-    fig.savefig(written(path), dpi=110)
-    os.replace(written(path), path)
+    with published(os.path.join(root, "summary.png")) as tmp:
+        fig.savefig(tmp, dpi=110)
 
 
 if __name__ == "__main__":
