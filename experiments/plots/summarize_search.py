@@ -21,9 +21,15 @@ def level(b, name, eps=None):
 
 @contextlib.contextmanager
 def published(path):
-    """A temporary file beside path to write; once written it replaces path whole."""
+    """A temporary file beside path to write; once written it replaces path whole. If writing
+    fails, the temporary file goes and path is left as it was."""
     tmp = path + ".tmp" + os.path.splitext(path)[1]
-    yield tmp
+    try:
+        yield tmp
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(tmp)
+        raise
     os.replace(tmp, path)
 
 
