@@ -21,12 +21,11 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from published import published, save_figure  # noqa: E402
+
 
 def save(fig, path):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, path)  # atomic: no half-written picture
-    plt.close(fig)
+    save_figure(fig, path, dpi=120, bbox_inches="tight")
 
 
 def summary(d):
@@ -169,8 +168,7 @@ def shifted_fig4(fig4_run, full_summary, out):
         phi.append(full["porosity"])
         t.append(est)
     x, se = fit_power_law(phi, t)
-    tmp = os.path.join(out, "fig4_shifted.csv.tmp")
-    with open(tmp, "w", newline="") as f:
+    with published(os.path.join(out, "fig4_shifted.csv")) as tmp, open(tmp, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["target_porosity", "porosity", "t_default_200x200", "se_default", "shift_converged_minus_default",
                     "se_shift", "t_converged_estimate", "se_estimate"])
@@ -178,13 +176,11 @@ def shifted_fig4(fig4_run, full_summary, out):
         w.writerow([])
         w.writerow(["fit of t_converged_estimate: a, b, c", *x])
         w.writerow(["SE", *se])
-    os.replace(tmp, os.path.join(out, "fig4_shifted.csv"))
     return x, se
 
 
 def table(runs, out):
-    tmp = os.path.join(out, "convergence.csv.tmp")
-    with open(tmp, "w", newline="") as f:
+    with published(os.path.join(out, "convergence.csv")) as tmp, open(tmp, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["run", "variant", "dt", "target_porosity", "porosity", "media", "droplets", "stuck_fraction",
                     "mean_t", "se_t", "difference", "se_difference", "difference_both_exited",
@@ -198,7 +194,6 @@ def table(runs, out):
                                 p["difference"], p["se_difference"], p["difference_both_exited"],
                                 p["se_difference_both_exited"], p["both_exited_pairs"],
                                 p["exited_only_in_reference"], p["exited_only_in_variant"], p["mean_steps"]])
-    os.replace(tmp, os.path.join(out, "convergence.csv"))
 
 
 def main():

@@ -14,6 +14,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from published import save_figure  # noqa: E402
+
 
 def rows(path):
     with open(path, newline="") as f:
@@ -21,10 +23,7 @@ def rows(path):
 
 
 def save(fig, path):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, path)  # atomic: no half-written picture
-    plt.close(fig)
+    save_figure(fig, path, dpi=120, bbox_inches="tight")
 
 
 def fig4(d, s):

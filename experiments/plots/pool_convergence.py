@@ -30,6 +30,8 @@ import sys
 
 import numpy as np
 
+from published import published
+
 REFERENCE_DT = 2e-5
 REPLICATES = 1000
 BOOTSTRAP_SEED = 15
@@ -150,13 +152,11 @@ def richardson_table(pooled, replicates=REPLICATES, seed=BOOTSTRAP_SEED):
 
 
 def write_csv(path, rows):
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="") as f:
+    with published(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         for r in rows:
             w.writerow({k: ("nan" if isinstance(x, float) and not math.isfinite(x) else x) for k, x in r.items()})
-    os.replace(tmp, path)  # atomic: no half-written table
 
 
 def pm(x, se, digits=4):

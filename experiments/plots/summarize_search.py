@@ -4,12 +4,13 @@ seed's best.json (mean T with stuck starts as 0 and stuck fraction at eps = 1e-3
 inlet), the objective's own value beside them, and a picture grid of the best layouts.
 
 Usage: summarize_search.py DIR   (writes DIR/summary.csv, DIR/summary.md, DIR/summary.png)"""
-import contextlib
 import csv
 import json
 import os
 import statistics
 import sys
+
+from published import published, save_figure
 
 
 def level(b, name, eps=None):
@@ -17,20 +18,6 @@ def level(b, name, eps=None):
         if l.get("level", "epsilon") == name and (eps is None or l["epsilon"] == eps):
             return l
     return None
-
-
-@contextlib.contextmanager
-def published(path):
-    """A temporary file beside path to write; once written it replaces path whole. If writing
-    fails, the temporary file goes and path is left as it was."""
-    tmp = path + ".tmp" + os.path.splitext(path)[1]
-    try:
-        yield tmp
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(tmp)
-        raise
-    os.replace(tmp, path)
 
 
 def fail(message):
@@ -110,8 +97,7 @@ def main(root):
             ax.set_title("%s / %s\nheld-out %.2f (inlet %.2f)" % (medium, method, top["heldout_1e-3"], top["heldout_inlet"]),
                          fontsize=8)
     fig.tight_layout()
-    with published(os.path.join(root, "summary.png")) as tmp:
-        fig.savefig(tmp, dpi=110)
+    save_figure(fig, os.path.join(root, "summary.png"), dpi=110)
 
 
 if __name__ == "__main__":
