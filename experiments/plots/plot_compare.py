@@ -27,10 +27,6 @@ def rows(path):
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
-def save(fig, path):
-    save_figure(fig, path, dpi=120, bbox_inches="tight")
-
-
 def grouped(rs):
     """{objective: {optimizer: [row, ...]}} in file order."""
     g = OrderedDict()
@@ -64,7 +60,7 @@ def main(d):
         ax.set_xlim(1, budget)
         ax.set_title(f"{obj}: median best so far, IQR band over instances x seeds")
         ax.legend(fontsize=7, ncol=2)
-        save(fig, os.path.join(out, f"best_so_far-{obj}.png"))
+        save_figure(fig, os.path.join(out, f"best_so_far-{obj}.png"))
 
     for obj, opts in grouped(rows(os.path.join(d, "ecdf.csv"))).items():
         fig, ax = plt.subplots(figsize=(7.5, 4.8))
@@ -80,7 +76,7 @@ def main(d):
         how = "deciles of all final bests" if info[obj]["targets_derived"] else "given"
         ax.set_title(f"{obj}: ECDF over {len(t)} targets {min(t):.3f}...{max(t):.3f} ({how})" if t else obj)
         ax.legend(fontsize=7, ncol=2, loc="upper left")
-        save(fig, os.path.join(out, f"ecdf-{obj}.png"))
+        save_figure(fig, os.path.join(out, f"ecdf-{obj}.png"))
 
     by = defaultdict(lambda: OrderedDict())
     for r in rows(os.path.join(d, "runs.csv")):
@@ -94,7 +90,7 @@ def main(d):
         ax.set_ylabel(f"held-out mean T, ε = {headline['epsilon']:g} (stuck as 0)")
         ax.set_title(f"{obj}: held-out judgement of each run's best layout ({headline['starts']} fresh starts)")
         plt.setp(ax.get_xticklabels(), rotation=40, ha="right", fontsize=8)
-        save(fig, os.path.join(out, f"held_out-{obj}.png"))
+        save_figure(fig, os.path.join(out, f"held_out-{obj}.png"))
     print(f"plot_compare: wrote {out}/")
 
 

@@ -24,10 +24,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 from published import published, save_figure  # noqa: E402
 
 
-def save(fig, path):
-    save_figure(fig, path, dpi=120, bbox_inches="tight")
-
-
 def summary(d):
     p = os.path.join(d, "summary.json")
     return json.load(open(p)) if os.path.exists(p) else None
@@ -75,7 +71,7 @@ def dt_plot(runs, out):
     axes[0].set_ylabel("T(dt) − T(dt = 2e-5)")
     axes[-1].legend(fontsize=6, loc="upper right")
     fig.suptitle("T against the time step (each run: same media and starts at every dt)", fontsize=10)
-    save(fig, os.path.join(out, "dt.png"))
+    save_figure(fig, os.path.join(out, "dt.png"))
 
 
 def variants_plot(runs, out):
@@ -104,7 +100,7 @@ def variants_plot(runs, out):
     ax.invert_yaxis()
     ax.set_xlabel("ΔT = T(variant) − T(reference), paired by medium, ± SE over media")
     ax.legend(fontsize=8)
-    save(fig, os.path.join(out, "variants.png"))
+    save_figure(fig, os.path.join(out, "variants.png"))
 
 
 def fig4_plot(run, out, shifted=None):
@@ -130,7 +126,7 @@ def fig4_plot(run, out, shifted=None):
     ax.set_ylabel("droplet tortuosity T")
     ax.legend(fontsize=7)
     ax.set_title("Fig. 4: converged preset and default on the same media and starts", fontsize=9)
-    save(fig, os.path.join(out, "fig4.png"))
+    save_figure(fig, os.path.join(out, "fig4.png"))
 
 
 def fit_power_law(phi, t):

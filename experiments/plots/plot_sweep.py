@@ -22,10 +22,6 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-def save(fig, path):
-    save_figure(fig, path, dpi=120, bbox_inches="tight")
-
-
 def fig4(d, s):
     per = [p for p in s["per_porosity"] if p["mean_tortuosity"] is not None]
     phi = [p["porosity"] for p in per]
@@ -49,7 +45,7 @@ def fig4(d, s):
     ax.set_ylabel("droplet tortuosity T")
     ax.legend(fontsize=8)
     ax.set_title("Fig. 4: tortuosity versus porosity, overlapping grains")
-    save(fig, os.path.join(d, "fig4", "fig4.png"))
+    save_figure(fig, os.path.join(d, "fig4", "fig4.png"))
 
 
 def fig7(d):
@@ -68,7 +64,7 @@ def fig7(d):
     ax.set_ylabel("tortuosity T")
     ax.legend(fontsize=8)
     ax.set_title("Fig. 7: two ways of averaging the same data")
-    save(fig, os.path.join(d, "fig7", "fig7.png"))
+    save_figure(fig, os.path.join(d, "fig7", "fig7.png"))
 
 
 def fig5(d, s):
@@ -87,7 +83,7 @@ def fig5(d, s):
     ax.set_xlabel("time")
     ax.set_ylabel("ΔS = S(t) / S0")
     ax.set_title(f"Fig. 5: non-overlapping grains, φ = {info['porosity']:.3f}, gap {info['gap']} r")
-    save(fig, os.path.join(d, "fig5", "fig5.png"))
+    save_figure(fig, os.path.join(d, "fig5", "fig5.png"))
 
 
 def sensitivity(d, s):
@@ -103,7 +99,7 @@ def sensitivity(d, s):
     ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
     ax.set_ylabel("paired ΔT against dt=2e-5, every step")
     ax.set_title(f"Sensitivity at φ = {s['sensitivity']['porosity']}")
-    save(fig, os.path.join(d, "sensitivity", "sensitivity.png"))
+    save_figure(fig, os.path.join(d, "sensitivity", "sensitivity.png"))
 
 
 def main():

@@ -20,11 +20,12 @@ def published(path):
     os.replace(tmp, path)
 
 
-def save_figure(fig, path, **savefig_args):
-    """fig.savefig through published(); closes the figure either way (a sweep draws dozens)."""
+def save_figure(fig, path, dpi=120, bbox_inches="tight", **savefig_args):
+    """fig.savefig through published(), at the plots' common resolution and tight bounding box;
+    closes the figure either way (a sweep draws dozens)."""
     import matplotlib.pyplot as plt
     try:
         with published(path) as tmp:
-            fig.savefig(tmp, **savefig_args)
+            fig.savefig(tmp, dpi=dpi, bbox_inches=bbox_inches, **savefig_args)
     finally:
         plt.close(fig)

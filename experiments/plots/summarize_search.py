@@ -97,7 +97,7 @@ def main(root):
             ax.set_title("%s / %s\nheld-out %.2f (inlet %.2f)" % (medium, method, top["heldout_1e-3"], top["heldout_inlet"]),
                          fontsize=8)
     fig.tight_layout()
-    save_figure(fig, os.path.join(root, "summary.png"), dpi=110)
+    save_figure(fig, os.path.join(root, "summary.png"), dpi=110, bbox_inches=None)
 
 
 if __name__ == "__main__":
