@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Summary of scripts/search_results.sh: per medium and method the held-out reports of every
 seed's best.json (mean T with stuck starts as 0 and stuck fraction at eps = 1e-3 and across the
-inlet), the objective's own value beside them, and a picture grid of the best layouts.
+inlet), the objective's own value beside them, every seed of the methods run more than once, the
+runs that ended at the identical layout, and a picture grid of the best layouts.
 
 Usage: summarize_search.py DIR   (writes DIR/summary.csv, DIR/summary.md, DIR/summary.png)"""
 import csv
@@ -24,6 +25,47 @@ def fail(message):
     """Bad input: one line on stderr, exit code 2, nothing written."""
     print("summarize_search: " + message, file=sys.stderr)
     sys.exit(2)
+
+
+def cell(r):
+    return "%.3f (%.0f%%), %.3f (%.0f%%)" % (r["heldout_1e-3"], 100 * r["stuck_1e-3"],
+                                            r["heldout_inlet"], 100 * r["stuck_inlet"])
+
+
+def seed_tables(groups):
+    """Per medium, every method with more than one run, seed by seed: the spread over the
+    search's seeds is what tells a method's result from its luck (one-run methods are in the
+    table above)."""
+    lines = []
+    for medium in sorted({m for m, _ in groups}):
+        multi = {method: g for (m, method), g in groups.items() if m == medium and len(g) > 1}
+        if not multi:
+            continue
+        seeds = sorted({r["seed"] for g in multi.values() for r in g})
+        lines += ["", "Seed by seed on %s (held-out T at eps 1e-3 (stuck), then across the inlet (stuck)):" % medium, "",
+                  "| method | " + " | ".join("seed %d" % s for s in seeds) + " | median, eps 1e-3 | median, inlet |",
+                  "|---|" + "---|" * (len(seeds) + 2)]
+        for method, g in sorted(multi.items()):
+            by_seed = {r["seed"]: r for r in g}
+            lines.append("| %s | %s | %.3f | %.3f |" % (
+                method, " | ".join(cell(by_seed[s]) if s in by_seed else "" for s in seeds),
+                statistics.median(r["heldout_1e-3"] for r in g), statistics.median(r["heldout_inlet"] for r in g)))
+    return lines
+
+
+def identical_layouts(rows):
+    """Runs whose best layouts are the same grains to the last bit: different methods (beam's
+    polish is path-guided's) can end at one medium, and then they are one result, not two."""
+    by_layout = {}
+    for r in rows:
+        by_layout.setdefault(r["layout"], []).append(r)
+    same = [g for g in by_layout.values() if len(g) > 1]
+    if not same:
+        return []
+    lines = ["", "Runs that ended at the identical layout (the same grains in best.json):", ""]
+    for g in sorted(same, key=lambda g: [(r["medium"], r["method"], r["seed"]) for r in g]):
+        lines.append("- " + ", ".join("%s / %s / seed %d" % (r["medium"], r["method"], r["seed"]) for r in g))
+    return lines
 
 
 def main(root):
@@ -50,11 +92,12 @@ def main(root):
                              "heldout_1e-3": e3["mean"], "stuck_1e-3": e3["stuck_fraction"],
                              "heldout_inlet": inlet["mean"] if inlet else float("nan"),
                              "stuck_inlet": inlet["stuck_fraction"] if inlet else float("nan"),
-                             "png": os.path.join(medium, method, run, "best.png")})
+                             "png": os.path.join(medium, method, run, "best.png"),
+                             "layout": json.dumps(b["medium"]["grains"], sort_keys=True)})
     if not rows:
         fail("no best.json under " + root)
     with published(os.path.join(root, "summary.csv")) as tmp, open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "png"], extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k not in ("png", "layout")], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     groups = {}
@@ -72,6 +115,8 @@ def main(root):
     if failures:
         lines += ["", "Runs that ended without a feasible layout (exit 1, their trace.csv kept):", ""]
         lines += ["- " + f for f in failures]
+    lines += seed_tables(groups)
+    lines += identical_layouts(rows)
     with published(os.path.join(root, "summary.md")) as tmp, open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -61,6 +61,36 @@ def test_summary_holds_every_run_its_medians_and_the_failures(tmp_path):
     assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]  # written whole, then renamed
 
 
+def test_seed_tables_and_identical_layouts(tmp_path):
+    shutil.copytree(os.path.join(RUNS, "ramp-search"), tmp_path / "default" / "ramp-search")
+    # beam's seed 5 retraced path-guided's seed 5 (beam's polish is path-guided's); map-elites's
+    # seed 5 is a different layout and the only map-elites run, so it has no seed-table row
+    for method in ("beam", "path-guided", "map-elites"):
+        shutil.copytree(os.path.join(RUNS, method, "seed-5"), tmp_path / "default" / method / "seed-5")
+    r = run(tmp_path)
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "summary.md").read_text().splitlines()
+
+    start = md.index("Seed by seed on default (held-out T at eps 1e-3 (stuck), then across the inlet (stuck)):")
+    seeds = sorted(int(d.split("-")[1]) for d in os.listdir(tmp_path / "default" / "ramp-search"))
+    assert md[start + 2] == "| method | " + " | ".join("seed %d" % s for s in seeds) + " | median, eps 1e-3 | median, inlet |"
+    table = [l for l in md[start + 4:] if l.startswith("| ")]
+    row = next(l for l in table if l.startswith("| ramp-search |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    t = []
+    for s, c in zip(seeds, cells[1:]):
+        with open(tmp_path / "default" / "ramp-search" / ("seed-%d" % s) / "best.json") as f:
+            b = json.load(f)
+        e, i = held_out(b, "epsilon", 1e-3), held_out(b, "inlet")
+        assert c == "%.3f (%.0f%%), %.3f (%.0f%%)" % (e["mean"], 100 * e["stuck_fraction"], i["mean"], 100 * i["stuck_fraction"])
+        t.append(e["mean"])
+    assert cells[-2] == "%.3f" % statistics.median(t)
+    assert not [l for l in table if l.startswith("| map-elites |") or l.startswith("| beam |")]
+
+    same = md[md.index("Runs that ended at the identical layout (the same grains in best.json):") + 2:]
+    assert same == ["- default / beam / seed 5, default / path-guided / seed 5"]
+
+
 def test_no_runs_is_an_error_and_writes_nothing(tmp_path):
     (tmp_path / "media").mkdir()
     r = run(tmp_path)
