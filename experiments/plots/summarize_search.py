@@ -42,7 +42,8 @@ def seed_tables(groups):
         if not multi:
             continue
         seeds = sorted({r["seed"] for g in multi.values() for r in g})
-        lines += ["", "Seed by seed on %s (held-out T at eps 1e-3 (stuck), then across the inlet (stuck)):" % medium, "",
+        lines += ["", "Seed by seed on %s (held-out T at eps 1e-3 (stuck), then across the inlet (stuck); "
+                  "the methods run more than once, the others are in the table above):" % medium, "",
                   "| method | " + " | ".join("seed %d" % s for s in seeds) + " | median, eps 1e-3 | median, inlet |",
                   "|---|" + "---|" * (len(seeds) + 2)]
         for method, g in sorted(multi.items()):

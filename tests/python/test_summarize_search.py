@@ -71,7 +71,8 @@ def test_seed_tables_and_identical_layouts(tmp_path):
     assert r.returncode == 0, r.stderr
     md = (tmp_path / "summary.md").read_text().splitlines()
 
-    start = md.index("Seed by seed on default (held-out T at eps 1e-3 (stuck), then across the inlet (stuck)):")
+    start = md.index("Seed by seed on default (held-out T at eps 1e-3 (stuck), then across the inlet (stuck); "
+                     "the methods run more than once, the others are in the table above):")
     seeds = sorted(int(d.split("-")[1]) for d in os.listdir(tmp_path / "default" / "ramp-search"))
     assert md[start + 2] == "| method | " + " | ".join("seed %d" % s for s in seeds) + " | median, eps 1e-3 | median, inlet |"
     table = [l for l in md[start + 4:] if l.startswith("| ")]
