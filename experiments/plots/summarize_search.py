@@ -2,7 +2,8 @@
 """Summary of scripts/search_results.sh: per medium and method the held-out reports of every
 seed's best.json (mean T with stuck starts as 0 and stuck fraction at eps = 1e-3 and across the
 inlet), the objective's own value beside them, every seed of the methods run more than once, the
-runs that ended at the identical layout, and a picture grid of the best layouts.
+runs that ended at the identical layout, the runs that retraced another's improvements, and a
+picture grid of the best layouts.
 
 Usage: summarize_search.py DIR   (writes DIR/summary.csv, DIR/summary.md, DIR/summary.png)"""
 import csv
@@ -69,6 +70,59 @@ def identical_layouts(rows):
     return lines
 
 
+def improvements(folder):
+    """(evaluation, best so far) each time the best rose, after the start's row, from a run's
+    improvements.csv (or trace.csv); [] if it has neither."""
+    for name in ("improvements.csv", "trace.csv"):
+        f = os.path.join(folder, name)
+        if os.path.exists(f):
+            out, last = [], None
+            with open(f, newline="") as fh:
+                reader = csv.DictReader(fh)
+                if not {"evaluation", "best_so_far"} <= set(reader.fieldnames or []):
+                    fail("%s: no 'evaluation' and 'best_so_far' columns" % f)
+                for r in reader:
+                    if r["best_so_far"] != last:
+                        out.append((int(r["evaluation"]), r["best_so_far"]))
+                        last = r["best_so_far"]
+            return out[1:]
+    return []
+
+
+def retraces(rows):
+    """Pairs of runs on one medium with one seed where the later run's best rose through the same
+    values (compared as written, to the last digit) as the earlier one's, each a fixed number of
+    evaluations later: beam's polish is path-guided's with path-guided's streams, so when its
+    construction finds nothing feasible above the start layout, it repeats path-guided's run after
+    the construction's evaluations, and may end before path-guided's last improvement (a different
+    layout, the same run). Only runs of about the same wall time (within 10%) are paired, and a shift of 0 is not
+    listed: a 60-s run of one method is the start of its 600-s run, not a retrace."""
+    lines = []
+    for a in rows:
+        for b in rows:
+            if (a["medium"], a["seed"]) != (b["medium"], b["seed"]) or a is b or \
+                    abs(a["wall_seconds"] - b["wall_seconds"]) > 0.1 * max(a["wall_seconds"], b["wall_seconds"]):
+                continue
+            ia, ib = a["improvements"], b["improvements"]
+            n = min(len(ia), len(ib))
+            if n < 2 or [v for _, v in ia[:n]] != [v for _, v in ib[:n]]:
+                continue
+            shifts = {ea - eb for (ea, _), (eb, _) in zip(ia[:n], ib[:n])}
+            if len(shifts) != 1 or min(shifts) <= 0:
+                continue
+            if len(ia) < len(ib):
+                how = "the first %d of its %d rises" % (n, len(ib))
+            else:
+                how = "all %d of its rises" % n + (", then %d more" % (len(ia) - n) if len(ia) > n else "")
+            if a["layout"] == b["layout"]:
+                how += ", to the identical layout"
+            lines.append("- %s / %s / seed %d retraced %s / seed %d, %d evaluations later: %s" % (
+                a["medium"], a["method"], a["seed"], b["method"], b["seed"], min(shifts), how))
+    if not lines:
+        return []
+    return ["", "Runs that retraced another run (the same rises of the best so far, a fixed number of evaluations later):", ""] + sorted(lines)
+
+
 def main(root):
     if not os.path.isdir(root):
         fail("cannot read folder '%s'" % root)
@@ -94,11 +148,12 @@ def main(root):
                              "heldout_inlet": inlet["mean"] if inlet else float("nan"),
                              "stuck_inlet": inlet["stuck_fraction"] if inlet else float("nan"),
                              "png": os.path.join(medium, method, run, "best.png"),
-                             "layout": json.dumps(b["medium"]["grains"], sort_keys=True)})
+                             "layout": json.dumps(b["medium"]["grains"], sort_keys=True),
+                             "improvements": improvements(os.path.join(mdir, method, run))})
     if not rows:
         fail("no best.json under " + root)
     with published(os.path.join(root, "summary.csv")) as tmp, open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k not in ("png", "layout")], extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k not in ("png", "layout", "improvements")], extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     groups = {}
@@ -118,6 +173,7 @@ def main(root):
         lines += ["- " + f for f in failures]
     lines += seed_tables(groups)
     lines += identical_layouts(rows)
+    lines += retraces(rows)
     with published(os.path.join(root, "summary.md")) as tmp, open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

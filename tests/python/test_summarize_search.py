@@ -89,7 +89,54 @@ def test_seed_tables_and_identical_layouts(tmp_path):
     assert not [l for l in table if l.startswith("| map-elites |") or l.startswith("| beam |")]
 
     same = md[md.index("Runs that ended at the identical layout (the same grains in best.json):") + 2:]
-    assert same == ["- default / beam / seed 5, default / path-guided / seed 5"]
+    assert same[:same.index("")] == ["- default / beam / seed 5, default / path-guided / seed 5"]
+
+
+def rises(folder):
+    with open(os.path.join(folder, "improvements.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = [(int(r["evaluation"]), r["best_so_far"]) for i, r in enumerate(rows)
+           if i == 0 or r["best_so_far"] != rows[i - 1]["best_so_far"]]
+    return out[1:]  # after the start's row
+
+
+def test_retraces_are_listed_with_their_shift_and_how_far_they_got(tmp_path):
+    # beam's polish is path-guided's: on the default medium (seed 5) beam retraced all of
+    # path-guided's run to the identical layout; between walls (seed 3) it ran out of time
+    # before path-guided's last rises, so its best.json differs, yet the run is the same
+    walls = os.path.join(ROOT, "results", "search", "walls")
+    for medium, src, seed in (("default", RUNS, 5), ("walls", walls, 3)):
+        for method in ("beam", "path-guided"):
+            shutil.copytree(os.path.join(src, method, "seed-%d" % seed), tmp_path / medium / method / ("seed-%d" % seed))
+    # the same run under another name has a shift of 0: one run, not a retrace
+    shutil.copytree(os.path.join(RUNS, "path-guided", "seed-5"), tmp_path / "default" / "path-guided-copy" / "seed-5")
+    r = run(tmp_path)
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "summary.md").read_text().splitlines()
+    listed = md[md.index("Runs that retraced another run (the same rises of the best so far, "
+                         "a fixed number of evaluations later):") + 2:]
+    expected = []
+    for medium, src, seed in (("default", RUNS, 5), ("walls", walls, 3)):
+        b = rises(os.path.join(src, "beam", "seed-%d" % seed))
+        p = rises(os.path.join(src, "path-guided", "seed-%d" % seed))
+        n = min(len(b), len(p))
+        assert [v for _, v in b[:n]] == [v for _, v in p[:n]]
+        shift = b[0][0] - p[0][0]
+        assert shift > 0
+        with open(os.path.join(src, "beam", "seed-%d" % seed, "best.json")) as f:
+            gb = json.load(f)["medium"]["grains"]
+        with open(os.path.join(src, "path-guided", "seed-%d" % seed, "best.json")) as f:
+            gp = json.load(f)["medium"]["grains"]
+        if medium == "default":
+            assert len(b) == len(p) and gb == gp
+            how = "all %d of its rises, to the identical layout" % n
+        else:
+            assert len(b) < len(p) and gb != gp
+            how = "the first %d of its %d rises" % (n, len(p))
+        for target in ("path-guided", "path-guided-copy") if medium == "default" else ("path-guided",):
+            expected.append("- %s / beam / seed %d retraced %s / seed %d, %d evaluations later: %s" % (
+                medium, seed, target, seed, shift, how))
+    assert listed == sorted(expected)
 
 
 def test_no_runs_is_an_error_and_writes_nothing(tmp_path):
@@ -101,3 +148,13 @@ def test_no_runs_is_an_error_and_writes_nothing(tmp_path):
     r = run(tmp_path / "missing")
     assert r.returncode == 2
     assert "cannot read folder" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_an_improvements_file_without_its_columns_is_an_error_and_writes_nothing(tmp_path):
+    shutil.copytree(os.path.join(RUNS, "beam", "seed-5"), tmp_path / "default" / "beam" / "seed-5")
+    bad = tmp_path / "default" / "beam" / "seed-5" / "improvements.csv"
+    bad.write_text("evaluation,value\n1,2.5\n")
+    r = run(tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == "summarize_search: %s: no 'evaluation' and 'best_so_far' columns" % bad
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["default"]
