@@ -7,6 +7,7 @@ picture grid of the best layouts.
 
 Usage: summarize_search.py DIR   (writes DIR/summary.csv, DIR/summary.md, DIR/summary.png)"""
 import csv
+import itertools
 import json
 import os
 import statistics
@@ -95,29 +96,30 @@ def retraces(rows):
     evaluations later: beam's polish is path-guided's with path-guided's streams, so when its
     construction finds nothing feasible above the start layout, it repeats path-guided's run after
     the construction's evaluations, and may end before path-guided's last improvement (a different
-    layout, the same run). Only runs of about the same wall time (within 10%) are paired, and a shift of 0 is not
-    listed: a 60-s run of one method is the start of its 600-s run, not a retrace."""
+    layout, the same run). Only runs of about the same wall time (within 10%) are paired, and a
+    shift of 0 is not listed: a 60-s run of one method is the start of its 600-s run, not a retrace."""
+    by_start = {}
+    for r in rows:
+        by_start.setdefault((r["medium"], r["seed"]), []).append(r)
     lines = []
-    for a in rows:
-        for b in rows:
-            if (a["medium"], a["seed"]) != (b["medium"], b["seed"]) or a is b or \
-                    abs(a["wall_seconds"] - b["wall_seconds"]) > 0.1 * max(a["wall_seconds"], b["wall_seconds"]):
-                continue
-            ia, ib = a["improvements"], b["improvements"]
-            n = min(len(ia), len(ib))
-            if n < 2 or [v for _, v in ia[:n]] != [v for _, v in ib[:n]]:
-                continue
-            shifts = {ea - eb for (ea, _), (eb, _) in zip(ia[:n], ib[:n])}
-            if len(shifts) != 1 or min(shifts) <= 0:
-                continue
-            if len(ia) < len(ib):
-                how = "the first %d of its %d rises" % (n, len(ib))
-            else:
-                how = "all %d of its rises" % n + (", then %d more" % (len(ia) - n) if len(ia) > n else "")
-            if a["layout"] == b["layout"]:
-                how += ", to the identical layout"
-            lines.append("- %s / %s / seed %d retraced %s / seed %d, %d evaluations later: %s" % (
-                a["medium"], a["method"], a["seed"], b["method"], b["seed"], min(shifts), how))
+    for a, b in (p for g in by_start.values() for p in itertools.permutations(g, 2)):
+        if abs(a["wall_seconds"] - b["wall_seconds"]) > 0.1 * max(a["wall_seconds"], b["wall_seconds"]):
+            continue
+        ia, ib = a["improvements"], b["improvements"]
+        n = min(len(ia), len(ib))
+        if n < 2 or [v for _, v in ia[:n]] != [v for _, v in ib[:n]]:
+            continue
+        shifts = {ea - eb for (ea, _), (eb, _) in zip(ia[:n], ib[:n])}
+        if len(shifts) != 1 or min(shifts) <= 0:
+            continue
+        if len(ia) < len(ib):
+            how = "the first %d of its %d rises" % (n, len(ib))
+        else:
+            how = "all %d of its rises" % n + (", then %d more" % (len(ia) - n) if len(ia) > n else "")
+        if a["layout"] == b["layout"]:
+            how += ", to the identical layout"
+        lines.append("- %s / %s / seed %d retraced %s / seed %d, %d evaluations later: %s" % (
+            a["medium"], a["method"], a["seed"], b["method"], b["seed"], min(shifts), how))
     if not lines:
         return []
     return ["", "Runs that retraced another run (the same rises of the best so far, a fixed number of evaluations later):", ""] + sorted(lines)
