@@ -33,6 +33,9 @@ option(DROPTORT_BUILD_PYTHON "Build the Python module droptort (pybind11)" ${_dr
 if(DROPTORT_BUILD_PYTHON)
   # The static libraries are linked into a shared module.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+elseif(NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ)
+  message(STATUS "droptort: the Python module is not built: it needs pybind11 (pybind11-dev) and Python's "
+                 "headers (python3-dev); scripts/deps.sh installs them")
 endif()
 
 # Results must not depend on the instruction set or the optimiser's choices:
@@ -77,6 +80,29 @@ add_subdirectory(experiments)
 if(DROPTORT_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# `cmake --install`: the droptort executable, the libraries, their headers and a CMake package,
+# so that find_package(droptort) gives droptort::core, ::objectives, ::search, ::experiments
+# (examples/cpp is such a consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS droptort_core droptort_objectives droptort_search droptort_experiments EXPORT droptortTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS droptort RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir core objectives search experiments)
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/droptort/${dir}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.inl")
+endforeach()
+set_target_properties(droptort_core PROPERTIES EXPORT_NAME core)
+set_target_properties(droptort_objectives PROPERTIES EXPORT_NAME objectives)
+set_target_properties(droptort_search PROPERTIES EXPORT_NAME search)
+set_target_properties(droptort_experiments PROPERTIES EXPORT_NAME experiments)
+install(EXPORT droptortTargets NAMESPACE droptort:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/droptort)
+configure_package_config_file(cmake/droptortConfig.cmake.in ${CMAKE_BINARY_DIR}/droptortConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/droptort)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/droptortConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/droptortConfig.cmake ${CMAKE_BINARY_DIR}/droptortConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/droptort)
 
 if(DROPTORT_BUILD_TESTS)
   enable_testing()

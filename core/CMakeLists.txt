@@ -1,10 +1,15 @@
 add_library(droptort_core STATIC
   batch_simulation.cpp collisions.cpp constraints.cpp droplet.cpp droplet_batch.cpp forces.cpp
   grain_grid.cpp integrator.cpp json_io.cpp json_object.cpp media_generators.cpp medium.cpp
-  sim_params.cpp simd_isa.cpp simulation.cpp traversal.cpp union_area.cpp
+  sim_params.cpp simd_isa.cpp simulation.cpp traversal.cpp union_area.cpp nearest_name.cpp settings_table.cpp json_file.cpp version.cpp
   batch_kernel_sse2.cpp batch_kernel_avx2.cpp batch_kernel_avx512.cpp)
-target_include_directories(droptort_core PUBLIC ${PROJECT_SOURCE_DIR})
+# Inside the tree headers are "core/...", "search/..."; installed they are under
+# include/droptort, reachable as <droptort/search/search_session.hpp> too.
+target_include_directories(droptort_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/droptort>)
 target_link_libraries(droptort_core PUBLIC TBB::tbb nlohmann_json::nlohmann_json)
+set_source_files_properties(version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DROPTORT_VERSION=\"${PROJECT_VERSION}\";DROPTORT_GIT_HASH=\"${DROPTORT_GIT_HASH}\"")
 
 # The batch kernel, once per instruction set, chosen at run time (core/simd_isa.cpp), so the
 # portable release build runs AVX-512 where the CPU has it. -fopenmp-simd enables the lane

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/input_error.hpp"
+#include "core/nearest_name.hpp"
 
 namespace droptort {
 
@@ -117,8 +118,13 @@ std::string number_text(double v) {
 }
 
 void JsonObject::finish() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it)
-        if (!seen_.count(it.key())) throw InputError(path_of(it.key().c_str()), "unknown key");
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+        if (seen_.count(it.key())) continue;
+        // Every key asked for is a valid one (asked for whether present or not).
+        const std::vector<std::string> valid(seen_.begin(), seen_.end());
+        throw InputError(path_of(it.key().c_str()), "unknown key" + did_you_mean(it.key(), valid) +
+                                                        (valid.empty() ? "" : "; valid keys: " + name_list(valid)));
+    }
 }
 
 }  // namespace droptort

@@ -3,7 +3,7 @@
 
     PYTHONPATH=build/release/python python3 examples/quickstart.py [--seconds 30] [--out out/example]
 
-(no PYTHONPATH needed once installed: cmake --install build/release --component python)."""
+(no PYTHONPATH needed once installed: pip install --no-build-isolation . into a venv)."""
 import argparse
 import os
 
@@ -37,12 +37,13 @@ def main():
     counts = {s: int(np.sum(res.status == s)) for s in ("exited", "stuck", "failed")}
     print(f"{len(res)} droplets: mean T {res.mean_tortuosity():.4f} over the exited, {counts}")
 
-    # The paper's local search (robust objective) for a wall-time budget, then its best layout.
-    best = droptort.search(medium, optimizer="local-search", seconds=args.seconds, evaluations=10**9, seed=1,
-                           progress=True)
-    held = best.robustness[-1]
+    # The default search (the ramp search, robust objective) for a wall-time budget; its best
+    # layout is judged on held-out starts, the levels by name.
+    best = droptort.search(medium, seconds=args.seconds, seed=1, progress=True)
+    eps, inlet = best.held_out["1e-3"], best.held_out["inlet"]
     print(f"search: {best.evaluations} evaluations ({best.stop_reason}), value {best.value:.4f}, "
-          f"T(middle) {best.tortuosity:.4f}, held-out mean T {held['mean']:.4f} at eps {held['epsilon']}")
+          f"T(middle) {best.tortuosity:.4f}, held-out mean T {eps.mean:.4f} at eps 1e-3 "
+          f"(stuck {100 * eps.stuck_fraction:.0f}%), {inlet.mean:.4f} across the inlet")
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 5.5))
     droptort.plot.draw(medium, with_paths, ax=axes[0])

@@ -7,18 +7,16 @@
 #   mpi/      the work of sweep, compare and search spread over MPI ranks (when built with MPI)
 add_library(droptort_experiments STATIC
   cli/cli.cpp cli/ctrl_c.cpp cli/generate_command.cpp cli/medium_options.cpp cli/progress_line.cpp
-  cli/simulate_command.cpp cli/version.cpp
+  cli/simulate_command.cpp cli/reference_command.cpp
   sweep/convergence.cpp sweep/fits.cpp sweep/sweep.cpp sweep/sweep_command.cpp sweep/sweep_config.cpp
   sweep/variant_summary.cpp
   compare/compare.cpp compare/compare_checkpoint.cpp compare/compare_command.cpp compare/compare_config.cpp
   compare/statistics.cpp
-  search/search_checkpoint.cpp search/search_command.cpp search/search_config.cpp
-  output/archive_output.cpp output/best_file.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp
+  search/search_command.cpp search/search_folder.cpp
+  output/archive_output.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp
   mpi/candidates_over_ranks.cpp mpi/mpi_session.cpp mpi/work_farm.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
-target_compile_definitions(droptort_experiments PRIVATE
-  DROPTORT_VERSION="${PROJECT_VERSION}" DROPTORT_GIT_HASH="${DROPTORT_GIT_HASH}")
 if(DROPTORT_MPI)
   target_link_libraries(droptort_experiments PUBLIC MPI::MPI_CXX)
   target_compile_definitions(droptort_experiments PRIVATE DROPTORT_MPI=1)

@@ -1,5 +1,5 @@
 // droptort.best/1 (experiments/best_file): what `simulate --medium best.json` reads.
-#include "experiments/output/best_file.hpp"
+#include "search/best_file.hpp"
 #include "fuzz_json.hpp"
 
 DROPTORT_FUZZ_JSON(j, droptort::read_best_file(j, "best.json");)

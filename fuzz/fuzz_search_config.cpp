@@ -1,9 +1,9 @@
 // droptort.search/1 (experiments/search_config): the config, its inline medium and the
 // optimizer settings as `droptort search` reads them (a medium given as a file name is not
 // opened).
-#include "experiments/search/search_config.hpp"
+#include "search/search_config.hpp"
 #include "fuzz_json.hpp"
-#include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 DROPTORT_FUZZ_JSON(j, {
     const droptort::SearchConfig c = droptort::search_config_from_json(j, "config");

@@ -23,6 +23,21 @@ void RobustnessSettings::validate() const {
         throw InputError("robustness.inlet", "must be true when epsilons is empty (no level to report)");
 }
 
+nlohmann::json robustness_settings_to_json(const RobustnessSettings& s) {
+    return {{"starts", s.starts}, {"epsilons", s.epsilons}, {"inlet", s.inlet}};
+}
+
+RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path) {
+    JsonObject o(j, path);
+    RobustnessSettings s;
+    o.get("starts", s.starts);
+    o.get("epsilons", s.epsilons);
+    o.get("inlet", s.inlet);
+    o.finish();
+    s.validate();
+    return s;
+}
+
 std::vector<std::vector<double>> held_out_starts(const Medium& m, const RobustnessSettings& s, std::uint64_t seed) {
     s.validate();
     RandomStream rng(seed, kHeldOutStream);

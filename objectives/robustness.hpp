@@ -42,6 +42,11 @@ std::vector<std::vector<double>> held_out_starts(const Medium& m, const Robustne
 std::vector<RobustnessLevel> held_out_robustness(const Medium& m, const SimParams& p,
                                                  const RobustnessSettings& s, std::uint64_t seed);
 
+// The settings as a config's "robustness" section, and their strict reading (InputError
+// naming the field under 'path').
+nlohmann::json robustness_settings_to_json(const RobustnessSettings& s);
+RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path);
+
 // One object per level: {"level": "epsilon", "epsilon": ε, ...} or {"level": "inlet",
 // "epsilon": null, ...}.
 nlohmann::json robustness_to_json(const std::vector<RobustnessLevel>& levels);

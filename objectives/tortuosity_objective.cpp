@@ -18,27 +18,64 @@ constexpr std::uint64_t kOffsetStream = 0x0ff5e7;
 constexpr std::uint64_t kInletOffsetStream = 0x1a1e7ull << 40;
 }  // namespace
 
+const SettingsTable<ObjectiveSettings>& objective_settings_table() {
+    using S = ObjectiveSettings;
+    static const SettingsTable<S> table = [] {
+        const auto robust = [](const S& s) { return s.kind == "robust"; };
+        SettingsTable<S> t;
+        t.choice("kind", &S::kind, {"single", "robust"},
+                 "single: the paper's objective, T of one droplet from the middle top (a stuck droplet makes the "
+                 "layout infeasible); robust: mean T over the starts below");
+        t.integer("starts", &S::starts, 1, 4096, "K starts at the middle top, x0 + jitter u_k").applies_when(robust, "kind robust");
+        t.real("jitter", &S::jitter, closed(0.0, 0.5), "epsilon: the spread of the K starts around the middle")
+            .applies_when(robust, "kind robust");
+        t.real_list("offsets", &S::offsets, closed(-1.0, 1.0),
+                    "the u_k of the K starts (default: drawn once per search from its seed: common random numbers)")
+            .applies_when(robust, "kind robust");
+        t.integer("inlet_starts", &S::inlet_starts, 0, 4096,
+                  "M more starts across the whole top width, one uniform in each strip of width W / M")
+            .applies_when(robust, "kind robust");
+        t.real_list("inlet_offsets", &S::inlet_offsets, closed_open(0.0, 1.0),
+                    "the positions v_k of the M starts within their strips (default: drawn from the seed)")
+            .applies_when([](const S& s) { return s.kind == "robust" && s.inlet_starts > 0; },
+                          "kind robust and inlet_starts > 0");
+        t.real("stuck_value", &S::stuck_value, Range{}, "T a stuck start contributes to the mean");
+        t.real("max_stuck_fraction", &S::max_stuck_fraction, closed(0.0, 1.0),
+               "a layout with more of its starts stuck than this is infeasible")
+            .applies_when(robust, "kind robust");
+        t.real("porosity_tolerance", &S::porosity_tolerance, open_closed(0.0, 1.0),
+               "a layout's porosity must stay within this of the start layout's");
+        t.choice("infeasible", &S::infeasible, {"reject", "penalty"},
+                 "what an optimizer sees of an infeasible layout: reject, fitness 0; penalty, value - penalty "
+                 "(1 + violation / porosity_tolerance)");
+        t.real("penalty", &S::penalty, at_least(0.0), "the penalty's weight")
+            .applies_when([](const S& s) { return s.infeasible == "penalty"; }, "infeasible penalty");
+        t.check([](const S& s, const SettingsTable<S>::Path& at) {
+            if (s.kind != "robust") return;
+            if (!s.offsets.empty() && static_cast<int>(s.offsets.size()) != s.starts)
+                throw InputError(at("offsets"), "must hold exactly 'starts' values");
+            if (!s.inlet_offsets.empty() && static_cast<int>(s.inlet_offsets.size()) != s.inlet_starts)
+                throw InputError(at("inlet_offsets"), "must hold exactly 'inlet_starts' values");
+        });
+        return t;
+    }();
+    return table;
+}
+
 void ObjectiveSettings::validate() const {
-    auto bad = [](const char* f, const std::string& why) { throw InputError(f, why); };
-    if (kind != "single" && kind != "robust") bad("kind", "must be \"single\" or \"robust\" (got \"" + kind + "\")");
-    if (starts < 1 || starts > 4096) bad("starts", "must be an integer in [1, 4096]");
-    if (!(std::isfinite(jitter) && jitter >= 0.0 && jitter <= 0.5)) bad("jitter", "must be in [0, 0.5]");
-    if (!offsets.empty() && static_cast<int>(offsets.size()) != starts)
-        bad("offsets", "must hold exactly 'starts' values");
-    for (double u : offsets)
-        if (!(std::isfinite(u) && u >= -1.0 && u <= 1.0)) bad("offsets", "values must be in [-1, 1]");
-    if (inlet_starts < 0 || inlet_starts > 4096) bad("inlet_starts", "must be an integer in [0, 4096]");
-    if (kind == "single" && inlet_starts > 0) bad("inlet_starts", "must be 0 with kind \"single\"");
-    if (!inlet_offsets.empty() && static_cast<int>(inlet_offsets.size()) != inlet_starts)
-        bad("inlet_offsets", "must hold exactly 'inlet_starts' values");
-    for (double v : inlet_offsets)
-        if (!(std::isfinite(v) && v >= 0.0 && v < 1.0)) bad("inlet_offsets", "values must be in [0, 1)");
-    if (!std::isfinite(stuck_value)) bad("stuck_value", "must be finite");
-    if (!(max_stuck_fraction >= 0.0 && max_stuck_fraction <= 1.0)) bad("max_stuck_fraction", "must be in [0, 1]");
-    if (!(porosity_tolerance > 0.0 && porosity_tolerance <= 1.0)) bad("porosity_tolerance", "must be in (0, 1]");
-    if (infeasible != "reject" && infeasible != "penalty")
-        bad("infeasible", "must be \"reject\" or \"penalty\" (got \"" + infeasible + "\")");
-    if (!(std::isfinite(penalty) && penalty >= 0.0)) bad("penalty", "must be >= 0");
+    // The table's own parsing of what it writes: every range and rule in one place.
+    const auto& t = objective_settings_table();
+    (void)t.parse(t.to_json(*this), "");
+}
+
+ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path,
+                                               bool written_by_droptort) {
+    nlohmann::json settings = j;
+    if (settings.is_object()) settings.erase("start_porosity");  // best.json's note, recomputed
+    if (written_by_droptort && settings.is_object() && settings.value("kind", "robust") == "robust" &&
+        !settings.contains("inlet_starts"))
+        settings["inlet_starts"] = 0;
+    return objective_settings_table().parse(settings, path, ObjectiveSettings{}, nullptr, written_by_droptort);
 }
 
 TortuosityObjective::TortuosityObjective(Medium start, SimParams params, ObjectiveSettings settings,
@@ -53,6 +90,8 @@ TortuosityObjective::TortuosityObjective(Medium start, SimParams params, Objecti
         settings_.starts = 1;
         settings_.jitter = 0.0;
         settings_.offsets = {0.0};
+        settings_.inlet_starts = 0;  // one start: the middle
+        settings_.inlet_offsets.clear();
     } else if (settings_.offsets.empty()) {
         RandomStream rng(seed, kOffsetStream);
         for (int k = 0; k < settings_.starts; ++k) settings_.offsets.push_back(rng.uniform(-1.0, 1.0));
@@ -68,17 +107,10 @@ TortuosityObjective::TortuosityObjective(Medium start, SimParams params, Objecti
 }
 
 nlohmann::json objective_settings_to_json(const ObjectiveSettings& s) {
-    nlohmann::json j = {{"kind", s.kind},
-                        {"starts", s.starts},
-                        {"jitter", s.jitter},
-                        {"stuck_value", s.stuck_value},
-                        {"max_stuck_fraction", s.max_stuck_fraction},
-                        {"porosity_tolerance", s.porosity_tolerance},
-                        {"infeasible", s.infeasible},
-                        {"penalty", s.penalty}};
-    if (s.inlet_starts > 0) j["inlet_starts"] = s.inlet_starts;
-    if (!s.offsets.empty()) j["offsets"] = s.offsets;
-    if (!s.inlet_offsets.empty()) j["inlet_offsets"] = s.inlet_offsets;
+    nlohmann::json j = objective_settings_table().to_json(s);
+    // Offsets drawn from the seed are not part of a config (a config gives them or not).
+    if (s.offsets.empty()) j.erase("offsets");
+    if (s.inlet_offsets.empty()) j.erase("inlet_offsets");
     return j;
 }
 

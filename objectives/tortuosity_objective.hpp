@@ -10,6 +10,7 @@
 
 #include "core/droplet_result.hpp"
 #include "core/medium.hpp"
+#include "core/settings_table.hpp"
 #include "core/sim_params.hpp"
 #include "objectives/objective.hpp"
 
@@ -17,23 +18,34 @@ namespace droptort {
 
 struct ObjectiveSettings {
     std::string kind = "robust";    // "single" | "robust"
-    int starts = 8;                 // K, robust only
+    int starts = 16;                // K, robust only
     double jitter = 1e-3;           // ε, robust only
     std::vector<double> offsets;    // u_k in [-1, 1]; empty: drawn from the seed
-    int inlet_starts = 0;           // M, robust only: starts across the width after the K above
+    int inlet_starts = 16;          // M, robust only: starts across the width after the K above
     std::vector<double> inlet_offsets;  // v_k in [0, 1); empty: drawn from the seed
-    double stuck_value = 0.0;       // T a stuck start contributes to the robust mean
+    double stuck_value = 0.0;       // T a stuck start contributes to the mean
     double max_stuck_fraction = 0.25;  // robust: more stuck starts than this is infeasible
     double porosity_tolerance = 0.02;  // |phi - phi0| <= tol
     std::string infeasible = "reject";  // "reject": fitness 0 | "penalty": value - penalty (1 + violation / tol)
     double penalty = 1.0;
 
-    void validate() const;  // throws InputError naming the field
+    void validate() const;  // throws InputError naming the field (the table's checks)
 };
 
-// The settings as a config's "objective" section: offsets and the inlet starts only where
-// given, so a config without them reads back the same.
+// The objective's settings table: parsing, validation, the settings written back and the
+// reference (core/settings_table.hpp). Settings of the robust objective given with
+// kind "single" are errors, not silently ignored.
+const SettingsTable<ObjectiveSettings>& objective_settings_table();
+
+// The settings as a config's "objective" section: the settings that apply to the kind, offsets
+// only where given, so a config without them reads back the same.
 nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
+// Its inverse, strict (a "start_porosity", which best.json writes for information, is skipped).
+// 'written_by_droptort': settings droptort saved itself (best.json, a search's config.json),
+// where older versions wrote the robust settings for the single objective too (read and
+// unused there) and left out inlet_starts when it was 0 (its default then).
+ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path,
+                                               bool written_by_droptort = false);
 
 class TortuosityObjective final : public Objective {
 public:

@@ -18,12 +18,12 @@ set(DROPTORT_PYTHON_SITE "${_droptort_site}" CACHE PATH
 set(package_dir "${CMAKE_BINARY_DIR}/python/droptort")
 
 # NO_EXTRAS: no LTO or stripping of its own, so the module runs the very objects the CLI links.
-pybind11_add_module(_droptort NO_EXTRAS droptort_module.cpp)
+pybind11_add_module(_droptort NO_EXTRAS droptort_module.cpp search_bindings.cpp)
 target_link_libraries(_droptort PRIVATE droptort_experiments)
 target_include_directories(_droptort PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(_droptort PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${package_dir}")
 
-set(py_files __init__.py plot.py)
+set(py_files __init__.py _core.py _util.py medium.py simulation.py session.py experiments.py plot.py)
 set(py_outputs)
 foreach(f IN LISTS py_files)
   add_custom_command(OUTPUT "${package_dir}/${f}"
@@ -34,6 +34,7 @@ endforeach()
 add_custom_target(droptort_python_files ALL DEPENDS ${py_outputs})
 add_dependencies(_droptort droptort_python_files)
 
-install(TARGETS _droptort LIBRARY DESTINATION "${DROPTORT_PYTHON_SITE}/droptort" COMPONENT python)
+# Only on request (--component python): a plain `cmake --install --prefix P` stays inside P.
+install(TARGETS _droptort LIBRARY DESTINATION "${DROPTORT_PYTHON_SITE}/droptort" COMPONENT python EXCLUDE_FROM_ALL)
 list(TRANSFORM py_files PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/droptort/")
-install(FILES ${py_files} DESTINATION "${DROPTORT_PYTHON_SITE}/droptort" COMPONENT python)
+install(FILES ${py_files} DESTINATION "${DROPTORT_PYTHON_SITE}/droptort" COMPONENT python EXCLUDE_FROM_ALL)

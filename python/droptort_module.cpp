@@ -1,7 +1,7 @@
 // droptort._droptort: the C++ side of `import droptort` (pybind11). Thin: every computation is
-// the library's (the batch kernel, the generators, the exact porosity) or the command line's
-// own code path run in-process (search, sweep, compare: experiments/cli/cli.hpp), so Python and
-// the CLI give the same bits. Documents cross as JSON text (doubles round-trip exactly in
+// the library's (the batch kernel, the generators, the exact porosity, the search session:
+// python/search_bindings.cpp), or for sweep and compare the command line's own code path run
+// in-process (experiments/cli/cli.hpp), so Python and the CLI give the same bits. Documents cross as JSON text (doubles round-trip exactly in
 // both nlohmann-json and Python's json), bulk data as numpy arrays. The GIL is released while
 // simulating or running a command; Ctrl-C is seen between chunks of work (simulate raises
 // KeyboardInterrupt) or asks the command to stop with what it has (run_cli reports it).
@@ -25,7 +25,7 @@
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/ctrl_c.hpp"
-#include "search/optimizer.hpp"
+#include "python/search_bindings.hpp"
 
 namespace py = pybind11;
 using namespace droptort;
@@ -268,9 +268,5 @@ PYBIND11_MODULE(_droptort, m) {
           py::arg("record_path"), py::arg("threads"), py::arg("chunk"), py::arg("progress"));
     m.def("run_cli", &run_cli_hosted, py::arg("args"), py::arg("poll") = py::none(),
           py::arg("poll_seconds") = 0.2);
-    m.def("optimizers", [] {
-        std::vector<std::pair<std::string, std::string>> v;
-        for (const OptimizerInfo& i : optimizer_list()) v.emplace_back(i.name, i.description);
-        return v;
-    });
+    bind_search(m);
 }

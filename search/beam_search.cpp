@@ -7,18 +7,42 @@
 
 namespace droptort {
 
-nlohmann::json BeamSearch::settings() const {
-    nlohmann::json j = path_guided_moves_to_json(s_.polish);
-    j.update({{"beam", s_.beam},
-              {"children", s_.children},
-              {"window", s_.window},
-              {"above", s_.above},
-              {"constructions", s_.constructions},
-              {"overlap", s_.overlap},
-              {"tries", s_.tries},
-              {"batch", s_.polish.batch}});
-    return j;
+const SettingsTable<BeamSettings>& beam_table() {
+    using S = BeamSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.integer("beam", &S::beam, 1, 1024, "B partial layouts kept per round");
+        t.integer("children", &S::children, 1, 1024, "C placements tried per partial layout and round");
+        t.real("window", &S::window, open_closed(0.0, 10.0),
+               "the next grain goes under path points up to this far below the lowest placed grain ...");
+        t.real("above", &S::above, closed(0.0, 10.0), "... and up to this far above it");
+        t.integer("constructions", &S::constructions, 0, 1000, "top-down builds before the polish");
+        t.real("overlap", &S::overlap, closed(0.0, 2.0),
+               "a placed grain's centre keeps overlap x (r_i + r_j) from every grain placed before");
+        t.integer("tries", &S::tries, 1, 1000, "placements drawn per child until one keeps that distance");
+        // The polish is the path-guided search with these settings (its batch, its moves; the
+        // placements read ahead, droplet_radius and path_every too).
+        t.include(path_guided_table(), &S::polish);
+        return t;
+    }();
+    return table;
 }
+
+OptimizerSpec beam_spec() {
+    return table_spec<BeamSearch>(
+        "beam", "structure",
+        "constructive beam search: grows the layout top-down, grain by grain under the droplets' paths, then polishes it path-guided",
+        "Grows a layout top-down instead of perturbing it as a whole. A droplet's path up to time t depends only on "
+        "the grains it met before t, so a structure can be built grain by grain at the front of the path: every grain "
+        "starts parked on the bottom edge, and each round places the next one, in each of C ways, just under the "
+        "droplets' recorded paths a little below the lowest grain placed so far; the B partial layouts of highest "
+        "value survive the round. After `constructions` builds the path-guided search polishes the best feasible "
+        "layout for the rest of the budget.",
+        "", beam_table());
+}
+
+BeamSearch::BeamSearch(BeamSettings s)
+    : s_(s), polish_(make_optimizer("path-guided", path_guided_table().to_json(s_.polish))) {}
 
 namespace {
 
@@ -150,8 +174,8 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
     }
     // The polish, from the best feasible layout (the start if construction found none).
     if (ev.stopped()) return;
-    if (const auto& best = ev.best()) path_guided_descent(ev, seed, 1, best->layout, best->e, s_.polish);
-    else path_guided_descent(ev, seed, 1, space.start, *first, s_.polish);
+    if (const auto& best = ev.best()) polish_->run_from(ev, seed, best->layout, best->e);
+    else polish_->run_from(ev, seed, space.start, *first);
 }
 
 }  // namespace droptort

@@ -11,6 +11,7 @@
 // polishes the best feasible layout for the rest of the budget.
 #include "search/optimizer.hpp"
 #include "search/path_guided.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -25,15 +26,19 @@ struct BeamSettings {
     PathGuidedSettings polish;  // the path-guided local search afterwards (and the placements' ahead / droplet_radius / path_every)
 };
 
+const SettingsTable<BeamSettings>& beam_table();
+OptimizerSpec beam_spec();
+
 class BeamSearch final : public Optimizer {
 public:
-    explicit BeamSearch(BeamSettings s) : s_(s) {}
+    explicit BeamSearch(BeamSettings s);
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "beam"; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return beam_table().to_json(s_); }
 
 private:
     BeamSettings s_;
+    std::unique_ptr<Optimizer> polish_;  // the registered path-guided search
 };
 
 }  // namespace droptort

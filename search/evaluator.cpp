@@ -55,32 +55,10 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     return c;
 }
 
-namespace {
-
-// The fields of an EvalRecord the trace needs, as written to a child's spill file (followed
-// by the status text).
-struct SpilledRecord {
-    long index, local, steps;
-    int stream, failed;
-    double wall, best, value, fitness, tortuosity, porosity, violation, stuck_fraction;
-    std::uint64_t hash;
-    bool feasible, replayed;
-    std::uint32_t status_length;
-};
-
-}  // namespace
-
 void Evaluator::spill(const EvalRecord& r) {
     if (!spilled_) spilled_.reset(std::tmpfile());
     if (!spilled_) throw std::runtime_error("cannot create a temporary file for a multi-start run's trace");
-    const Evaluation& e = r.e;
-    const SpilledRecord s{r.index,      r.local,       e.steps,          r.stream,         e.failed,
-                          r.wall,       r.best,        e.value,          e.fitness,        e.tortuosity,
-                          e.porosity,   e.violation,   e.stuck_fraction, r.hash,           e.feasible,
-                          r.replayed,   static_cast<std::uint32_t>(e.status.size())};
-    if (std::fwrite(&s, sizeof s, 1, spilled_.get()) != 1 ||
-        std::fwrite(e.status.data(), 1, e.status.size(), spilled_.get()) != e.status.size())
-        throw std::runtime_error("cannot write a multi-start run's trace to its temporary file");
+    write_record(spilled_.get(), r);
     ++spilled_count_;
 }
 
@@ -88,29 +66,8 @@ void Evaluator::absorb(Evaluator& c) {
     std::size_t imp = 0;
     if (c.spilled_) std::rewind(c.spilled_.get());
     for (long n = 0; n < c.spilled_count_; ++n) {
-        SpilledRecord s;
         EvalRecord r;
-        if (std::fread(&s, sizeof s, 1, c.spilled_.get()) != 1)
-            throw std::runtime_error("cannot read a multi-start run's trace back");
-        r.e.status.resize(s.status_length);
-        if (s.status_length && std::fread(r.e.status.data(), 1, s.status_length, c.spilled_.get()) != s.status_length)
-            throw std::runtime_error("cannot read a multi-start run's trace back");
-        r.index = s.index;
-        r.local = s.local;
-        r.stream = s.stream;
-        r.wall = s.wall;
-        r.hash = s.hash;
-        r.best = s.best;
-        r.replayed = s.replayed;
-        r.e.steps = s.steps;
-        r.e.failed = s.failed;
-        r.e.value = s.value;
-        r.e.fitness = s.fitness;
-        r.e.tortuosity = s.tortuosity;
-        r.e.porosity = s.porosity;
-        r.e.violation = s.violation;
-        r.e.stuck_fraction = s.stuck_fraction;
-        r.e.feasible = s.feasible;
+        if (!read_record(c.spilled_.get(), r)) throw std::runtime_error("cannot read a multi-start run's trace back");
         ++count_;
         failed_ += r.e.failed > 0;
         EvalRecord out = r;

@@ -40,6 +40,8 @@ public:
     // The starting layout's evaluation: evaluated once (as evaluation 1 of a search, so every
     // optimizer has the same reference and a best), then returned without a new evaluation.
     std::optional<Evaluation> evaluate_start();
+    // The start layout's evaluation if evaluate_start() made it (never evaluates).
+    const std::optional<Evaluation>& start_evaluation() const { return start_; }
 
     bool stopped() const;           // no further evaluation will be served
     std::string stop_reason() const;
@@ -79,7 +81,7 @@ private:
     void account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
                  bool replayed);
     // A child's records wait in an anonymous temporary file until absorb(), so a long
-    // multi-start run keeps no per-evaluation memory (the trace shows no touched grains).
+    // multi-start run keeps no per-evaluation memory.
     void spill(const EvalRecord& r);
     struct FileCloser {
         void operator()(std::FILE* f) const { std::fclose(f); }

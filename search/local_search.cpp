@@ -7,8 +7,33 @@
 
 namespace droptort {
 
-nlohmann::json LocalSearch::settings() const {
-    return {{"step", s_.step}, {"touched_step", s_.touched_step}, {"period", s_.period}, {"batch", s_.batch}};
+const SettingsTable<LocalSearchSettings>& local_search_table() {
+    using S = LocalSearchSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.real("step", &S::step, open_closed(0.0, 1.0), "every coordinate moves uniformly in +-step (box units)");
+        t.real("touched_step", &S::touched_step, open_closed(0.0, 1.0),
+               "the touched grain's move, uniform in +-touched_step per coordinate");
+        t.integer("period", &S::period, 1, 1000000,
+                  "every period-th iteration moves one grain the droplets touched instead of every grain");
+        t.integer("batch", &S::batch, 1, 4096,
+                  "K candidates per iteration, evaluated in parallel; the best improving one is accepted (1: the paper's)");
+        return t;
+    }();
+    return table;
+}
+
+OptimizerSpec local_search_spec() {
+    return table_spec<LocalSearch>(
+        "local-search", "paper",
+        "the paper's local search: perturb all grains, every 10th step one touched grain; accept increases (batch K in parallel)",
+        "The paper's local search (Section 4): from the start layout, each iteration perturbs every grain by a small "
+        "random displacement; every period-th iteration instead moves one grain among those the droplets touched in "
+        "the current layout. A candidate is accepted only if it raises the objective. With a batch of K candidates "
+        "per iteration, evaluated in parallel, the best improving one is accepted; K = 1 is exactly the paper's "
+        "algorithm.",
+        "M. Matyka, Pushing Droplet Through a Porous Medium, Transport in Porous Media (2021), Section 4",
+        local_search_table());
 }
 
 void LocalSearch::run(Evaluator& ev, std::uint64_t seed) {

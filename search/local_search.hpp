@@ -4,6 +4,7 @@
 // layout; accept only an increase. With a batch of K candidates per iteration (evaluated in
 // parallel) the best improving one is accepted; K = 1 is exactly the paper's algorithm.
 #include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -14,12 +15,15 @@ struct LocalSearchSettings {
     int batch = 1;               // K candidates per iteration
 };
 
+const SettingsTable<LocalSearchSettings>& local_search_table();
+OptimizerSpec local_search_spec();
+
 class LocalSearch final : public Optimizer {
 public:
     explicit LocalSearch(LocalSearchSettings s) : s_(s) {}
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "local-search"; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return local_search_table().to_json(s_); }
 
 private:
     LocalSearchSettings s_;

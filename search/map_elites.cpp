@@ -8,10 +8,33 @@
 
 namespace droptort {
 
-nlohmann::json MapElites::settings() const {
-    nlohmann::json j = path_guided_moves_to_json(s_.moves);
-    j.update({{"batch", s_.batch}, {"bins", s_.bins}, {"touched_max", s_.touched_max}, {"porosity_range", s_.porosity_range}});
-    return j;
+const SettingsTable<MapElitesSettings>& map_elites_table() {
+    using S = MapElitesSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.integer("batch", &S::batch, 1, 4096, "candidates per iteration, evaluated in parallel");
+        t.integer("bins", &S::bins, 1, 1000, "cells per descriptor (the archive has bins x bins cells)");
+        t.integer("touched_max", &S::touched_max, 0, 1000000,
+                  "top of the touched-grains axis (0: the number of grains, at most 64)");
+        t.real("porosity_range", &S::porosity_range, open_closed(0.0, 1.0),
+               "half width of the porosity axis around the start layout's porosity");
+        t.include(path_guided_moves_table(), &S::moves);
+        return t;
+    }();
+    return table;
+}
+
+OptimizerSpec map_elites_spec() {
+    return table_spec<MapElites>(
+        "map-elites", "structure",
+        "MAP-Elites archive over (grains touched, porosity) with path-guided variation; exports the archive",
+        "A quality-diversity archive: a grid over two behaviour descriptors, the number of grains the droplets touched "
+        "and the layout's porosity, each cell keeping the best feasible layout that falls into it. Parents are drawn "
+        "uniformly from the filled cells and varied by the path-guided moves, so layouts unlike the best survive as "
+        "stepping stones instead of being discarded by an accept-if-better rule. The archive is written beside "
+        "best.json (archive.json, archive.png).",
+        "J.-B. Mouret, J. Clune, Illuminating search spaces by mapping elites, arXiv:1504.04909 (2015)",
+        map_elites_table());
 }
 
 nlohmann::json MapElites::archive() const {

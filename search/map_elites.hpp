@@ -15,6 +15,7 @@
 
 #include "search/optimizer.hpp"
 #include "search/path_guided.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -23,8 +24,17 @@ struct MapElitesSettings {
     int bins = 12;                 // cells per descriptor
     int touched_max = 0;           // top of the touched axis (0: the number of grains, or 64)
     double porosity_range = 0.02;  // half width of the porosity axis around the start's
-    PathGuidedSettings moves;      // the variation: relocate / touched / jitter (moves.batch unused)
+    // The variation: relocate / touched / jitter (moves.batch unused), with a wider jitter
+    // than path-guided's (parents far from each other need larger steps).
+    PathGuidedSettings moves = [] {
+        PathGuidedSettings m;
+        m.step = 0.01;
+        return m;
+    }();
 };
+
+const SettingsTable<MapElitesSettings>& map_elites_table();
+OptimizerSpec map_elites_spec();
 
 struct Elite {
     int cell = 0;                    // row-major: touched bin * bins + porosity bin
@@ -39,7 +49,7 @@ public:
     explicit MapElites(MapElitesSettings s) : s_(s) {}
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "map-elites"; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return map_elites_table().to_json(s_); }
     nlohmann::json archive() const override;
     const std::vector<Elite>& elites() const { return elites_; }  // after run(), in cell order
 

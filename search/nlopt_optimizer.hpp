@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -27,16 +28,22 @@ struct NloptAlgorithmInfo {
     std::string description;
     bool native_constraint;   // takes the porosity constraint natively
     bool needs_local;         // needs a subsidiary local algorithm
+    bool population;          // takes a population size
+    std::string reference;    // the algorithm's paper
 };
 
 const std::vector<NloptAlgorithmInfo>& nlopt_algorithms();
+// The settings of every nlopt:<NAME> (which of them apply depends on the algorithm).
+const SettingsTable<NloptSettings>& nlopt_table();
+// One spec per algorithm, "nlopt:<NAME>".
+std::vector<OptimizerSpec> nlopt_specs();
 
 class NloptOptimizer final : public Optimizer {
 public:
     explicit NloptOptimizer(NloptSettings s);  // throws InputError for an unknown algorithm
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "nlopt:" + s_.algorithm; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return nlopt_table().to_json(s_); }
 
 private:
     NloptSettings s_;

@@ -52,38 +52,47 @@ std::vector<PagmoParam> pso_params() {
 const std::vector<PagmoAlgorithmInfo>& pagmo_algorithms() {
     static const std::vector<PagmoAlgorithmInfo> list = {
         {"cmaes", "CMA-ES, covariance matrix adaptation evolution strategy", 16, 5, 1, false,
-         {sigma0(), rate("cc"), rate("cs"), rate("c1"), rate("cmu"), tol("ftol"), tol("xtol"), force_bounds()}, {}},
+         {sigma0(), rate("cc"), rate("cs"), rate("c1"), rate("cmu"), tol("ftol"), tol("xtol"), force_bounds()}, {},
+         "N. Hansen, A. Ostermeier, Completely derandomized self-adaptation in evolution strategies, Evol. Comput. 9, 159 (2001)"},
         {"xnes", "xNES, exponential natural evolution strategy", 16, 5, 1, false,
-         {sigma0(), rate("eta_mu"), rate("eta_sigma"), rate("eta_b"), tol("ftol"), tol("xtol"), force_bounds()}, {}},
+         {sigma0(), rate("eta_mu"), rate("eta_sigma"), rate("eta_b"), tol("ftol"), tol("xtol"), force_bounds()}, {},
+         "T. Glasmachers, T. Schaul, Y. Sun, D. Wierstra, J. Schmidhuber, Exponential natural evolution strategies, GECCO 2010, 393"},
         {"sade", "SADE, self-adaptive differential evolution (jDE / iDE)", 20, 7, 1, false,
          {{"variant", 2, 1, 18, true, "mutation variant"},
           {"variant_adptv", 1, 1, 2, true, "1 jDE, 2 iDE adaptation"},
-          tol("ftol"), tol("xtol")}, {}},
+          tol("ftol"), tol("xtol")}, {},
+         "J. Brest, S. Greiner, B. Boskovic, M. Mernik, V. Zumer, Self-adapting control parameters in differential evolution, IEEE Trans. Evol. Comput. 10, 646 (2006); S. M. Elsayed, R. A. Sarker, D. L. Essam, CEC 2011, 1041"},
         {"de", "DE, differential evolution", 20, 7, 1, false,
          {{"F", 0.8, 0.0, 1.0, false, "weight of the difference vector"},
           {"CR", 0.9, 0.0, 1.0, false, "crossover probability"},
           {"variant", 2, 1, 10, true, "mutation variant"},
-          tol("ftol"), tol("xtol")}, {}},
+          tol("ftol"), tol("xtol")}, {},
+         "R. Storn, K. Price, Differential evolution, a simple and efficient heuristic for global optimization over continuous spaces, J. Global Optim. 11, 341 (1997)"},
         {"de1220", "DE 1220, differential evolution adapting its mutation variant too", 20, 7, 1, false,
-         {{"variant_adptv", 1, 1, 2, true, "1 jDE, 2 iDE adaptation"}, tol("ftol"), tol("xtol")}, {}},
-        {"pso", "PSO, particle swarm optimization", 20, 2, 1, false, pso_params(), {}},
-        {"pso_gen", "generational PSO: each generation evaluated as one parallel batch", 20, 2, 1, true, pso_params(), {}},
+         {{"variant_adptv", 1, 1, 2, true, "1 jDE, 2 iDE adaptation"}, tol("ftol"), tol("xtol")}, {},
+         "pagmo's own self-adaptive DE (F. Biscani, D. Izzo, pagmo2); after J. Brest et al., IEEE Trans. Evol. Comput. 10, 646 (2006)"},
+        {"pso", "PSO, particle swarm optimization", 20, 2, 1, false, pso_params(), {},
+         "R. Poli, J. Kennedy, T. Blackwell, Particle swarm optimization, Swarm Intell. 1, 33 (2007)"},
+        {"pso_gen", "generational PSO: each generation evaluated as one parallel batch", 20, 2, 1, true, pso_params(), {},
+         "R. Poli, J. Kennedy, T. Blackwell, Particle swarm optimization, Swarm Intell. 1, 33 (2007)"},
         {"sga", "simple genetic algorithm", 20, 2, 1, false,
          {{"cr", 0.9, 0.0, 1.0, false, "crossover probability"},
           {"eta_c", 1.0, 1.0, 100.0, false, "SBX distribution index"},
           {"m", 0.02, 0.0, 1.0, false, "mutation probability per coordinate"},
           {"param_m", 0.02, 0.0, 100.0, false, "gaussian width (fraction of the box) or polynomial index"},
           {"param_s", 2, 1, 1000, true, "tournament size or truncation count"}},
-         {{"crossover", "exponential", {"exponential", "binomial", "single", "sbx"}},
-          {"mutation", "gaussian", {"gaussian", "polynomial", "uniform"}},
-          {"selection", "tournament", {"tournament", "truncated"}}}},
+         {{"crossover", "exponential", {"exponential", "binomial", "single", "sbx"}, "crossover operator"},
+          {"mutation", "gaussian", {"gaussian", "polynomial", "uniform"}, "mutation operator"},
+          {"selection", "tournament", {"tournament", "truncated"}, "selection operator"}},
+         "D. E. Goldberg, Genetic Algorithms in Search, Optimization and Machine Learning (Addison-Wesley, 1989)"},
         {"simulated_annealing", "simulated annealing (Corana), one individual", 1, 1, 1, false,
          {{"Ts", 0.05, 1e-300, kBig, false, "starting temperature (a loss in T accepted with 37%)"},
           {"Tf", 5e-4, 1e-300, kBig, false, "final temperature"},
           {"n_T_adj", 0, 0, 1000000, true, "temperature steps per call (0: as many as the budget pays for)"},
           {"n_range_adj", 1, 1, 1000000, true, "range adjustments per temperature"},
           {"bin_size", 1, 1, 1000000, true, "mutations per acceptance-rate estimate"},
-          {"start_range", 0.02, 1e-12, 1.0, false, "initial mutation range, a fraction of the box width"}}, {}},
+          {"start_range", 0.02, 1e-12, 1.0, false, "initial mutation range, a fraction of the box width"}}, {},
+         "A. Corana, M. Marchesi, C. Martini, S. Ridella, Minimizing multimodal functions of continuous variables with the simulated annealing algorithm, ACM Trans. Math. Softw. 13, 262 (1987)"},
         {"gaco", "GACO, extended ant colony optimization; each generation one parallel batch", 20, 2, 1, true,
          {{"ker", 0, 0, 100000, true, "solution archive size (0: the population size)"},
           {"q", 1.0, 0.0, kBig, false, "convergence speed (smaller is faster)"},
@@ -91,9 +100,11 @@ const std::vector<PagmoAlgorithmInfo>& pagmo_algorithms() {
           {"acc", 0.01, 0.0, kBig, false, "accuracy of the penalty"},
           {"threshold", 1, 1, 1000000, true, "generation from which q = 0.01"},
           {"n_gen_mark", 7, 1, 1000000, true, "convergence speed of the standard deviations"},
-          {"focus", 0.0, 0.0, kBig, false, "greediness around the best solutions"}}, {}},
+          {"focus", 0.0, 0.0, kBig, false, "greediness around the best solutions"}}, {},
+         "M. Schlueter, J. A. Egea, J. R. Banga, Extended ant colony optimization for non-convex mixed integer nonlinear programming, Comput. Oper. Res. 36, 2217 (2009)"},
         {"bee_colony", "artificial bee colony (2 evaluations per individual per generation)", 20, 2, 2, false,
-         {{"limit", 20, 1, 1000000, true, "trials before a food source is abandoned"}}, {}},
+         {{"limit", 20, 1, 1000000, true, "trials before a food source is abandoned"}}, {},
+         "D. Karaboga, B. Basturk, A powerful and efficient algorithm for numerical function optimization: artificial bee colony (ABC) algorithm, J. Global Optim. 39, 459 (2007)"},
     };
     return list;
 }
@@ -178,43 +189,108 @@ unsigned seed32(RandomStream& rng) { return static_cast<unsigned>(rng.next_u64()
 
 }  // namespace
 
-std::unique_ptr<Optimizer> make_pagmo_optimizer(const std::string& algorithm, JsonObject& o) {
+namespace {
+
+SettingsTable<PagmoSettings> build_pagmo_table(const PagmoAlgorithmInfo& info) {
+    using S = PagmoSettings;
+    SettingsTable<S> t;
+    const std::string pop_doc = "population size (0: the algorithm's default, " + std::to_string(info.population) +
+                                "; at least " + std::to_string(info.min_population) + ")";
+    t.entry({"population", SettingType::integer, {}, "an integer in [0, 100000]", pop_doc, ""},
+            [](const S& s) { return nlohmann::json(s.population); },
+            [](S& s, const nlohmann::json& v, const std::string& path) {
+                s.population = static_cast<int>(json_integer(v, path, 0, 100000));
+            });
+    t.choice("init", &S::init, {"start", "uniform"},
+             "the first population: start, the start layout and perturbations of it; uniform, in the box");
+    t.real("init_spread", &S::init_spread, closed(0.0, 1.0),
+           "init start: each coordinate + U(-init_spread, init_spread) x its box width");
+    t.integer("islands", &S::islands, 1, 1024, "independent populations in parallel, each an equal share of the budget");
+    for (const PagmoParam& p : info.params) {
+        const Range r = p.hi >= kBig ? at_least(p.lo) : closed(p.lo, p.hi);
+        t.entry({p.name, p.integer ? SettingType::integer : SettingType::real, {}, range_text(r, p.integer), p.help, ""},
+                [p](const S& s) {
+                    const auto it = s.params.find(p.name);
+                    const double v = it == s.params.end() ? p.value : it->second;
+                    return p.integer ? nlohmann::json(static_cast<long>(v)) : nlohmann::json(v);
+                },
+                [p, r](S& s, const nlohmann::json& v, const std::string& path) {
+                    double x;
+                    if (p.integer) {
+                        x = static_cast<double>(json_integer(v, path, static_cast<long>(p.lo), static_cast<long>(p.hi)));
+                    } else {
+                        x = json_double(v, path);
+                        if (!in_range(x, r))
+                            throw InputError(path, "must be " + range_text(r, false) + " (got " + number_text(x) + "; " + p.help + ")");
+                    }
+                    s.params[p.name] = x;
+                });
+    }
+    for (const PagmoChoice& c : info.choices) {
+        t.entry({c.name, SettingType::choice, {}, "one of " + name_list(c.allowed), c.help, ""},
+                [c](const S& s) {
+                    const auto it = s.choices.find(c.name);
+                    return nlohmann::json(it == s.choices.end() ? c.value : it->second);
+                },
+                [c](S& s, const nlohmann::json& v, const std::string& path) {
+                    if (!v.is_string()) throw InputError(path, std::string("must be a string (got ") + v.type_name() + ")");
+                    const std::string x = v.get<std::string>();
+                    if (std::find(c.allowed.begin(), c.allowed.end(), x) == c.allowed.end())
+                        throw InputError(path, "must be one of " + name_list(c.allowed) + " (got \"" + x + "\")" +
+                                                   did_you_mean(x, c.allowed));
+                    s.choices[c.name] = x;
+                });
+    }
+    return t;
+}
+
+// The constructor's own rules (the population's minimum, combinations pagmo refuses) under
+// the settings' path.
+InputError under(const InputError& e, const std::string& path) {
+    if (e.field() == "optimizer") return e;
+    if (e.field() == "optimizer_settings" || e.field().empty()) return e.renamed(path);
+    return e.renamed(path.empty() ? e.field() : path + "." + e.field());
+}
+
+}  // namespace
+
+const SettingsTable<PagmoSettings>& pagmo_table(const std::string& algorithm) {
+    static const std::vector<SettingsTable<PagmoSettings>> tables = [] {
+        std::vector<SettingsTable<PagmoSettings>> v;
+        for (const PagmoAlgorithmInfo& a : pagmo_algorithms()) v.push_back(build_pagmo_table(a));
+        return v;
+    }();
     const PagmoAlgorithmInfo* info = pagmo_info(algorithm);
-    PagmoSettings s;
-    s.algorithm = algorithm;
-    o.get("population", s.population);
-    o.get("init", s.init);
-    o.get("init_spread", s.init_spread);
-    o.get("islands", s.islands);
-    for (const PagmoParam& p : info->params) {
-        double v = p.value;
-        if (p.integer) {
-            long i = static_cast<long>(p.value);
-            o.get(p.name.c_str(), i);
-            v = static_cast<double>(i);
-        } else {
-            o.get(p.name.c_str(), v);
-        }
-        if (!(v >= p.lo && v <= p.hi))
-            throw InputError(o.path_of(p.name.c_str()), "must be " + std::string(p.integer ? "an integer " : "") + "in [" +
-                                                            number_text(p.lo) + ", " + number_text(p.hi) + "] (" + p.help + ")");
-        s.params[p.name] = v;
+    return tables[static_cast<std::size_t>(info - pagmo_algorithms().data())];
+}
+
+std::vector<OptimizerSpec> pagmo_specs() {
+    std::vector<OptimizerSpec> v;
+    for (const PagmoAlgorithmInfo& a : pagmo_algorithms()) {
+        PagmoSettings defaults;
+        defaults.algorithm = a.name;
+        defaults.population = a.population;
+        const std::string name = a.name;
+        v.push_back({"pagmo:" + a.name, "pagmo", "pagmo " + a.description,
+                     "pagmo2's " + a.name + ": " + a.description +
+                         ". pagmo counts in generations, droptort in evaluations: each evolve() call gets the "
+                         "generations the remaining budget pays for, and an algorithm that stops on its own "
+                         "tolerances is restarted around the best layout, so it spends the same budget as every "
+                         "optimizer." +
+                         (a.batch ? " Each generation is evaluated as one parallel batch." : ""),
+                     a.reference, [defaults] { return pagmo_table(defaults.algorithm).info(defaults); },
+                     [name](const nlohmann::json& j, const std::string& path) -> std::unique_ptr<Optimizer> {
+                         PagmoSettings s;
+                         s.algorithm = name;
+                         s = pagmo_table(name).parse(j, path, s);
+                         try {
+                             return std::make_unique<PagmoOptimizer>(std::move(s));
+                         } catch (const InputError& e) {
+                             throw under(e, path);
+                         }
+                     }});
     }
-    for (const PagmoChoice& c : info->choices) {
-        std::string v = c.value;
-        o.get(c.name.c_str(), v);
-        if (std::find(c.allowed.begin(), c.allowed.end(), v) == c.allowed.end()) {
-            std::string list;
-            for (const std::string& a : c.allowed) list += (list.empty() ? "" : ", ") + a;
-            throw InputError(o.path_of(c.name.c_str()), "must be one of " + list + " (got \"" + v + "\")");
-        }
-        s.choices[c.name] = v;
-    }
-    try {
-        return std::make_unique<PagmoOptimizer>(std::move(s));
-    } catch (const InputError& e) {
-        throw e.field() == "optimizer" || e.field() == "optimizer_settings" ? e : e.renamed(o.path_of(e.field().c_str()));
-    }
+    return v;
 }
 
 PagmoOptimizer::PagmoOptimizer(PagmoSettings s) : s_(std::move(s)), info_(pagmo_info(s_.algorithm)) {
@@ -237,18 +313,6 @@ PagmoOptimizer::PagmoOptimizer(PagmoSettings s) : s_(std::move(s)), info_(pagmo_
     } catch (const std::invalid_argument& e) {
         throw InputError("optimizer_settings", "pagmo:" + s_.algorithm + " refuses them: " + pagmo_what(e));
     }
-}
-
-nlohmann::json PagmoOptimizer::settings() const {
-    nlohmann::json j = {{"population", s_.population}, {"init", s_.init}, {"init_spread", s_.init_spread},
-                        {"islands", s_.islands}};
-    for (const PagmoParam& p : info_->params) {
-        const double v = s_.params.at(p.name);
-        if (p.integer) j[p.name] = static_cast<long>(v);
-        else j[p.name] = v;
-    }
-    for (const auto& [k, v] : s_.choices) j[k] = v;
-    return j;
 }
 
 void PagmoOptimizer::run_island(Evaluator& ev, std::uint64_t seed, int island) const {

@@ -14,6 +14,7 @@
 
 #include "core/json_object.hpp"
 #include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -29,6 +30,7 @@ struct PagmoChoice {
     std::string name;
     std::string value;  // default
     std::vector<std::string> allowed;
+    std::string help;
 };
 
 struct PagmoAlgorithmInfo {
@@ -40,6 +42,7 @@ struct PagmoAlgorithmInfo {
     bool batch;          // pagmo evaluates its generations through batch_fitness (bfe)
     std::vector<PagmoParam> params;
     std::vector<PagmoChoice> choices;
+    std::string reference;  // the algorithm's paper
 };
 
 const std::vector<PagmoAlgorithmInfo>& pagmo_algorithms();
@@ -54,12 +57,18 @@ struct PagmoSettings {
     std::map<std::string, std::string> choices;
 };
 
+// The settings of pagmo:<algorithm>: droptort's own (population, init, init_spread, islands)
+// and the algorithm's parameters. InputError("optimizer", ...) for an unknown algorithm.
+const SettingsTable<PagmoSettings>& pagmo_table(const std::string& algorithm);
+// One spec per algorithm, "pagmo:<name>".
+std::vector<OptimizerSpec> pagmo_specs();
+
 class PagmoOptimizer final : public Optimizer {
 public:
     explicit PagmoOptimizer(PagmoSettings s);  // throws InputError naming the setting
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "pagmo:" + s_.algorithm; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return pagmo_table(s_.algorithm).to_json(s_); }
 
 private:
     void run_island(Evaluator& ev, std::uint64_t seed, int island) const;
@@ -68,8 +77,5 @@ private:
     const PagmoAlgorithmInfo* info_;
 };
 
-// `pagmo:<algorithm>` with its settings read strictly from o (every field it knows is read;
-// the caller calls o.finish()); InputError names the setting.
-std::unique_ptr<Optimizer> make_pagmo_optimizer(const std::string& algorithm, JsonObject& o);
 
 }  // namespace droptort

@@ -8,17 +8,56 @@
 
 namespace droptort {
 
-nlohmann::json path_guided_moves_to_json(const PathGuidedSettings& s) {
-    return {{"relocate", s.relocate},         {"moves", s.moves},
-            {"touched", s.touched},           {"step", s.step},
-            {"touched_step", s.touched_step}, {"droplet_radius", s.droplet_radius},
-            {"ahead", s.ahead},               {"path_every", s.path_every}};
+const SettingsTable<PathGuidedSettings>& path_guided_moves_table() {
+    using S = PathGuidedSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.real("relocate", &S::relocate, closed(0.0, 1.0),
+               "probability that a candidate relocates untouched grains to just under the droplets' recorded paths");
+        t.integer("moves", &S::moves, 1, 1000, "grains a relocation moves: 1 ... moves, uniform");
+        t.real("touched", &S::touched, closed(0.0, 1.0),
+               "probability that a candidate moves one touched grain by +-touched_step instead (at most 1 - relocate; "
+               "otherwise every coordinate jitters by +-step)");
+        t.real("step", &S::step, open_closed(0.0, 1.0), "jitter of every coordinate, a fraction of its box width");
+        t.real("touched_step", &S::touched_step, open_closed(0.0, 1.0), "move of a touched grain's x and y (box units)");
+        t.real("droplet_radius", &S::droplet_radius, closed(0.0, 1.0),
+               "distance from the path to a relocated grain's surface");
+        t.real("ahead", &S::ahead, closed(0.0, 10.0),
+               "how far ahead of the motion a relocated grain goes, uniform in [0, ahead] times droplet_radius plus "
+               "the grain's radius");
+        t.integer("path_every", &S::path_every, 1, 100000, "the recorded paths have a point every this many steps");
+        t.check([](const S& s, const SettingsTable<S>::Path& at) {
+            if (s.touched > 1.0 - s.relocate)
+                throw InputError(at("touched"), "must be in [0, 1 - relocate] (got " + number_text(s.touched) + ")");
+        });
+        return t;
+    }();
+    return table;
 }
 
-nlohmann::json PathGuidedSearch::settings() const {
-    nlohmann::json j = path_guided_moves_to_json(s_);
-    j["batch"] = s_.batch;
-    return j;
+const SettingsTable<PathGuidedSettings>& path_guided_table() {
+    using S = PathGuidedSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.integer("batch", &S::batch, 1, 4096, "K candidates per iteration, evaluated in parallel; the best improving one is accepted");
+        t.include(path_guided_moves_table());
+        return t;
+    }();
+    return table;
+}
+
+OptimizerSpec path_guided_spec() {
+    return table_spec<PathGuidedSearch>(
+        "path-guided", "structure",
+        "local search whose moves put untouched grains under the droplets' recorded paths (batch K in parallel)",
+        "The paper's accept-if-better loop with moves that use what the simulation tells. Most grains of a layout "
+        "are never touched by a droplet, so most coordinates have no effect on T. A relocation move puts such grains "
+        "just under the droplets' recorded centre-of-mass paths, ahead of the motion, so that a falling droplet is "
+        "caught and deflected sideways and a rolling one finds a floor that carries it on. Mixed with the paper's moves "
+        "(one touched grain moved, or every grain jittered); K candidates per iteration, evaluated in parallel, the best "
+        "improving one accepted; the paths are probed again after each acceptance. Also the polish of the ramp search "
+        "and the beam search.",
+        "", path_guided_table());
 }
 
 bool relocate_under_path(std::vector<double>& x, std::size_t cx, std::size_t cy, double radius,
@@ -135,6 +174,11 @@ void PathGuidedSearch::run(Evaluator& ev, std::uint64_t seed) {
     const auto first = ev.evaluate_start();
     if (!first) return;
     path_guided_descent(ev, seed, 1, ev.space().start, *first, s_);
+}
+
+void PathGuidedSearch::run_from(Evaluator& ev, std::uint64_t seed, const std::vector<double>& layout,
+                                const Evaluation& e) {
+    if (!ev.stopped()) path_guided_descent(ev, seed, 1, layout, e, s_);
 }
 
 }  // namespace droptort

@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "core/droplet_result.hpp"
+#include "core/settings_table.hpp"
 #include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -25,19 +27,25 @@ struct PathGuidedSettings {
     int path_every = 20;         // probe: a path point every this many steps
 };
 
+// The moves' settings (every one but batch), which the optimizers that make these moves
+// (map-elites, and the polish of beam and ramp-search) take into their own tables.
+const SettingsTable<PathGuidedSettings>& path_guided_moves_table();
+// path-guided's own: batch and the moves.
+const SettingsTable<PathGuidedSettings>& path_guided_table();
+OptimizerSpec path_guided_spec();
+
 class PathGuidedSearch final : public Optimizer {
 public:
     explicit PathGuidedSearch(PathGuidedSettings s) : s_(s) {}
     void run(Evaluator& evaluator, std::uint64_t seed) override;
+    void run_from(Evaluator& evaluator, std::uint64_t seed, const std::vector<double>& layout,
+                  const Evaluation& e) override;
     std::string name() const override { return "path-guided"; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return path_guided_table().to_json(s_); }
 
 private:
     PathGuidedSettings s_;
 };
-
-// The move settings as JSON (the settings() of every optimizer that makes these moves).
-nlohmann::json path_guided_moves_to_json(const PathGuidedSettings& s);
 
 // The grains of a search space: each grain's x and y coordinates and radius (none in an
 // encoded space), and the medium's height.

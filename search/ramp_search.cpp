@@ -11,17 +11,44 @@
 
 namespace droptort {
 
-nlohmann::json RampSearch::settings() const {
-    nlohmann::json j = path_guided_moves_to_json(s_.polish);
-    j.update({{"max_ramps", s_.max_ramps},
-              {"samples", s_.samples},
-              {"elites", s_.elites},
-              {"refine", s_.refine},
-              {"ramp_step", s_.step},
-              {"patience", s_.patience},
-              {"batch", s_.polish.batch}});
-    return j;
+const SettingsTable<RampSearchSettings>& ramp_search_table() {
+    using S = RampSearchSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.integer("max_ramps", &S::max_ramps, 1, 64, "ramps per sampled layout: 1 ... max_ramps, uniform");
+        t.integer("samples", &S::samples, 0, 100000000, "phase 1: random ramp layouts evaluated");
+        t.integer("elites", &S::elites, 1, 1000, "phase 2: the best samples refined, one after another");
+        t.integer("refine", &S::refine, 0, 100000000, "phase 2: evaluations per refined sample");
+        t.real("ramp_step", &S::step, open_closed(0.0, 1.0),
+               "phase 2: each ramp parameter moves uniformly in +-ramp_step x its box width");
+        t.integer("patience", &S::patience, 1, 1000, "phase 2: iterations without improvement before ramp_step halves");
+        t.boolean("interleave", &S::interleave,
+                  "phases 1 and 2 in elites rounds (a share of the samples, then the best one not refined yet is "
+                  "refined); false: every sample first, then the elites best refined");
+        // Phase 3 is the path-guided search with these settings; its batch is phases 1 and 2's too.
+        t.include(path_guided_table(), &S::polish);
+        return t;
+    }();
+    return table;
 }
+
+OptimizerSpec ramp_search_spec() {
+    return table_spec<RampSearch>(
+        "ramp-search", "structure",
+        "random layouts of the ramps encoding, the best refined over their ramps, then polished path-guided over the grains",
+        "Global search over a generative encoding, then local search over the grains. The layouts that carry a "
+        "droplet furthest are coherent (ramps it rolls along, wound around the periodic box), and a coordinate-wise "
+        "search almost never assembles them; among random layouts of the ramps encoding (straight downhill chains of "
+        "the given grains, the porosity repaired by hiding grains under a ramp's head) a few in a thousand already "
+        "are. Phase 1 samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
+        "(accept-if-better, the step halved after `patience` idle iterations); phase 3, the path-guided search over "
+        "the grains themselves, takes what is left of the budget. The phases' sizes are settings, not shares of the "
+        "budget, so that a search resumed with a larger budget continues the one it was.",
+        "", ramp_search_table());
+}
+
+RampSearch::RampSearch(RampSearchSettings s)
+    : s_(s), polish_(make_optimizer("path-guided", path_guided_table().to_json(s_.polish))) {}
 
 namespace {
 
@@ -81,39 +108,37 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             return a.e.fitness > b.e.fitness;
         };
         const std::size_t K = static_cast<std::size_t>(s_.polish.batch);
-        // Phase 1: random ramp layouts, K per batch; the `elites` best kept (ties: the earlier).
-        std::vector<Ramps> elites;
-        for (long i = 0; i < s_.samples && !ev.stopped();) {
-            std::vector<Ramps> batch;
-            for (; batch.size() < K && i < s_.samples; ++i) {
-                RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
-                Ramps c;
-                c.count = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
-                const RampBox box = ramp_box(c.count, base.domain.width, height);
-                for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
-                double total = 0.0;  // every grain taken: the weights scaled to sum 1
-                for (int r = 0; r < c.count; ++r) total += c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
-                for (int r = 0; r < c.count; ++r) {
-                    double& w = c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
-                    w = total > 0.0 ? w / total : 1.0 / c.count;
+        // Phase 1: random ramp layouts [from, to), K per batch, appended to 'pool' as evaluated.
+        const auto sample = [&](long from, long to, std::vector<Ramps>& pool) {
+            for (long i = from; i < to && !ev.stopped();) {
+                std::vector<Ramps> batch;
+                for (; batch.size() < K && i < to; ++i) {
+                    RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
+                    Ramps c;
+                    c.count = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
+                    const RampBox box = ramp_box(c.count, base.domain.width, height);
+                    for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
+                    double total = 0.0;  // every grain taken: the weights scaled to sum 1
+                    for (int r = 0; r < c.count; ++r) total += c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
+                    for (int r = 0; r < c.count; ++r) {
+                        double& w = c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
+                        w = total > 0.0 ? w / total : 1.0 / c.count;
+                    }
+                    decode(c);
+                    batch.push_back(std::move(c));
                 }
-                decode(c);
-                batch.push_back(std::move(c));
+                std::vector<std::vector<double>> xs;
+                for (const Ramps& c : batch) xs.push_back(c.layout);
+                const auto results = ev.evaluate(xs);
+                for (std::size_t k = 0; k < batch.size(); ++k) {
+                    if (!results[k]) continue;
+                    batch[k].e = *results[k];
+                    pool.push_back(std::move(batch[k]));
+                }
             }
-            std::vector<std::vector<double>> xs;
-            for (const Ramps& c : batch) xs.push_back(c.layout);
-            const auto results = ev.evaluate(xs);
-            for (std::size_t k = 0; k < batch.size(); ++k) {
-                if (!results[k]) continue;
-                batch[k].e = *results[k];
-                elites.push_back(std::move(batch[k]));
-            }
-            std::stable_sort(elites.begin(), elites.end(), better);
-            if (elites.size() > static_cast<std::size_t>(s_.elites)) elites.resize(static_cast<std::size_t>(s_.elites));
-        }
-        // Phase 2: accept-if-better over each elite's ramp parameters.
-        for (std::size_t el = 0; el < elites.size() && !ev.stopped(); ++el) {
-            Ramps cur = elites[el];
+        };
+        // Phase 2: accept-if-better over the ramp parameters of elite number 'el' (its streams).
+        const auto refine = [&](std::uint64_t el, Ramps cur) {
             const RampBox box = ramp_box(cur.count, base.domain.width, height);
             double step = s_.step;
             int idle = 0;
@@ -144,15 +169,39 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 }
             }
             if (!best || better(cur, *best)) best = std::move(cur);
+        };
+        if (s_.interleave) {
+            // Round r: the r-th share of the samples, then the best sample not yet refined (ties:
+            // the earlier) is refined; at any budget the search has refined what it sampled so far.
+            std::vector<Ramps> pool;
+            std::vector<bool> refined;
+            const long rounds = s_.elites;
+            for (long r = 0; r < rounds && !ev.stopped(); ++r) {
+                sample(s_.samples * r / rounds, s_.samples * (r + 1) / rounds, pool);
+                refined.resize(pool.size(), false);
+                std::size_t pick = pool.size();
+                for (std::size_t i = 0; i < pool.size(); ++i)
+                    if (!refined[i] && (pick == pool.size() || better(pool[i], pool[pick]))) pick = i;
+                if (pick == pool.size() || ev.stopped()) break;
+                refined[pick] = true;
+                refine(static_cast<std::uint64_t>(r), pool[pick]);
+            }
+        } else {
+            // Every sample first, the `elites` best kept (ties: the earlier), then each refined.
+            std::vector<Ramps> pool;
+            sample(0, s_.samples, pool);
+            std::stable_sort(pool.begin(), pool.end(), better);
+            if (pool.size() > static_cast<std::size_t>(s_.elites)) pool.resize(static_cast<std::size_t>(s_.elites));
+            for (std::size_t el = 0; el < pool.size() && !ev.stopped(); ++el) refine(el, pool[el]);
         }
     }
     // Phase 3: the path-guided polish from the best layout (the given medium's if no ramp
     // layout beats it: every phase accepts only what the evaluator's own order calls best).
     if (ev.stopped()) return;
     if (best && best->e.feasible && (!first->feasible || best->e.fitness > first->fitness))
-        path_guided_descent(ev, seed, 1, best->layout, best->e, s_.polish);
+        polish_->run_from(ev, seed, best->layout, best->e);
     else
-        path_guided_descent(ev, seed, 1, space.start, *first, s_.polish);
+        polish_->run_from(ev, seed, space.start, *first);
 }
 
 }  // namespace droptort

@@ -19,36 +19,46 @@
 //      refined ramps alone did better (results/search/README.md), so the defaults and configs
 //      size phases 1 and 2 to the whole budget and the polish only takes what is left over.
 // The phases' sizes are settings, not shares of the budget, so that a search resumed with a
-// larger budget continues the one it was (the defaults fill `droptort search`'s default 2 000
-// evaluations; experiments/configs/search-ramp-search.json sizes them for 10 minutes).
+// larger budget continues the one it was. So that a search stopped at any budget has refined
+// what it sampled, phases 1 and 2 run interleaved by default, in `elites` rounds: round r draws
+// the r-th share of the samples, then refines the best sample not refined yet. The default sizes
+// fill ten minutes on 2 cores (3 000 + 12 x 1 500 evaluations); the default budget of 3 000
+// evaluations stops in round 2. interleave false runs every sample first and refines the
+// `elites` best after (the order results/search's runs used).
 // The decoded layouts are ordinary layouts of the search space, so the trace, best.json and
 // --resume are the evaluator's as for every optimizer. Over a space without grain coordinates
 // (an encoding, a subspace of some grains) phases 1 and 2 are skipped: the encoding needs every
 // grain of the medium.
 #include "search/optimizer.hpp"
 #include "search/path_guided.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
 struct RampSearchSettings {
     int max_ramps = 3;      // ramps per sampled layout: 1 ... max_ramps (uniform)
-    long samples = 800;     // phase 1 evaluations
-    int elites = 3;         // samples refined in phase 2 (800 + 3 x 400: the default 2 000 evaluations)
-    long refine = 400;      // phase 2 evaluations per elite
+    long samples = 3000;    // phase 1 evaluations
+    int elites = 12;        // samples refined in phase 2 (3 000 + 12 x 1 500: ten minutes on 2 cores)
+    long refine = 1500;     // phase 2 evaluations per elite
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves
+    bool interleave = true; // phases 1 and 2 in `elites` rounds (see above); false: all samples first
     PathGuidedSettings polish;  // phase 3 (its batch is phase 1's and 2's too)
 };
 
+const SettingsTable<RampSearchSettings>& ramp_search_table();
+OptimizerSpec ramp_search_spec();
+
 class RampSearch final : public Optimizer {
 public:
-    explicit RampSearch(RampSearchSettings s) : s_(s) {}
+    explicit RampSearch(RampSearchSettings s);
     void run(Evaluator& evaluator, std::uint64_t seed) override;
     std::string name() const override { return "ramp-search"; }
-    nlohmann::json settings() const override;
+    nlohmann::json settings() const override { return ramp_search_table().to_json(s_); }
 
 private:
     RampSearchSettings s_;
+    std::unique_ptr<Optimizer> polish_;  // phase 3: the registered path-guided search
 };
 
 }  // namespace droptort

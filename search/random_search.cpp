@@ -4,6 +4,24 @@
 
 namespace droptort {
 
+const SettingsTable<RandomSearchSettings>& random_search_table() {
+    using S = RandomSearchSettings;
+    static const SettingsTable<S> table = [] {
+        SettingsTable<S> t;
+        t.integer("batch", &S::batch, 1, 4096, "layouts drawn and evaluated in parallel per round");
+        return t;
+    }();
+    return table;
+}
+
+OptimizerSpec random_search_spec() {
+    return table_spec<RandomSearch>(
+        "random-search", "baseline", "baseline: random layouts of the same grains",
+        "A baseline: after the start layout, layouts of the same grains with every coordinate uniform in its bounds "
+        "(x across the periodic width, y in [0, H]), independently. What any method must beat.",
+        "", random_search_table());
+}
+
 void RandomSearch::run(Evaluator& ev, std::uint64_t seed) {
     const SearchSpace& space = ev.space();
     // The start layout first, so the baseline never reports less than where it began.

@@ -3,7 +3,7 @@ add_executable(droptort_tests
   test_free_fall.cpp test_collisions.cpp test_media.cpp test_union_area.cpp test_json.cpp
   test_determinism.cpp test_cli.cpp test_search.cpp test_search_cli.cpp test_fits.cpp test_sweep_cli.cpp
   test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp test_convergence.cpp
-  test_presets.cpp)
+  test_presets.cpp test_session.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
   DROPTORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # test_presets reads the committed presets
@@ -26,6 +26,13 @@ if(DROPTORT_MPI AND NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ AND MPIEXEC_EXEC
                              DROPTORT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(droptort_mpi_tests droptort)
   gtest_discover_tests(droptort_mpi_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The library as a package: install it, build examples/cpp against the install tree, run it
+# (release builds only: a consumer of the sanitized libraries would need their runtime flags).
+if(NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ)
+  add_test(NAME Consumer.ACppProgramBuildsAgainstTheInstallTreeAndPlugsInAnOptimizer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 endif()
 
 add_executable(droptort_alloc_tests test_allocations.cpp)

@@ -155,7 +155,7 @@ class CompareCli : public test::CliTest {
         write("tiny.json", R"({"schema": "droptort.compare/1",
             "optimizers": [{"name": "local-search", "settings": {"batch": 2}},
                            {"name": "random-search", "label": "random", "settings": {"batch": 3}}],
-            "objectives": [{"label": "robust3", "kind": "robust", "starts": 3}],
+            "objectives": [{"label": "robust3", "kind": "robust", "starts": 3, "inlet_starts": 0}],
             "instances": {"count": 2}, "seeds": 2, "budget": {"evaluations": 12},
             "held_out": {"starts": 5}})");
     }

@@ -32,4 +32,13 @@ inline ObjectiveSettings single_objective() {
     return s;
 }
 
+// The robust objective with K starts at the middle and M across the inlet (the defaults are
+// the default search's, 16 + 16; tests that need fewer say so).
+inline ObjectiveSettings robust_objective(int starts, int inlet_starts = 0) {
+    ObjectiveSettings s;
+    s.starts = starts;
+    s.inlet_starts = inlet_starts;
+    return s;
+}
+
 }  // namespace droptort::test

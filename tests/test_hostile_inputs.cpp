@@ -174,7 +174,7 @@ const HostileCase kCases[] = {
     // search
     {"search --config {d}/s_nan.json --out {d}/out/s", "not valid JSON"},
     {"search --config {d}/s_starts0.json --out {d}/out/s", "objective.starts: must be an integer in [1, 4096]"},
-    {"search --config {d}/s_inlet_single.json --out {d}/out/s", "objective.inlet_starts: must be 0 with kind \"single\""},
+    {"search --config {d}/s_inlet_single.json --out {d}/out/s", "objective.inlet_starts: is not used with these settings (it applies only with kind robust)"},
     {"search --config {d}/s_jitter_inf.json --out {d}/out/s", "number overflow parsing '1e999'"},
     {"search --config {d}/s_eval0.json --out {d}/out/s", "budget.evaluations: must be an integer in [1, 1000000000]"},
     {"search --config {d}/s_seconds.json --out {d}/out/s", "budget.seconds: must be in [0, 1e7]"},
@@ -199,7 +199,7 @@ const HostileCase kCases[] = {
     {"search --jitter 1e999 --out {d}/out/s", "--jitter"},
     {"search --inlet-starts 5000 --out {d}/out/s", "--inlet-starts"},
     {"search --held-out-starts 0 --out {d}/out/s", "--held-out-starts"},
-    {"search --objective single --inlet-starts 2 --out {d}/out/s", "--inlet-starts: must be 0 with kind \"single\""},
+    {"search --objective single --inlet-starts 2 --out {d}/out/s", "--inlet-starts: is not used with these settings (it applies only with kind robust)"},
     {"search --time -1 --out {d}/out/s", "--time"},
     {"search --medium {d}/m.json --out {d}/a_file/s", "--out: cannot create folder"},
     // sweep

@@ -213,7 +213,7 @@ class MpiCompare : public MpiCli {
         write("c.json", R"({"schema": "droptort.compare/1",
             "optimizers": [{"name": "local-search", "settings": {"batch": 2}},
                            {"name": "random-search", "label": "random", "settings": {"batch": 3}}],
-            "objectives": [{"label": "robust3", "kind": "robust", "starts": 3}],
+            "objectives": [{"label": "robust3", "kind": "robust", "starts": 3, "inlet_starts": 0}],
             "instances": {"count": 2}, "seeds": 2, "budget": {"evaluations": 12},
             "held_out": {"starts": 5}})");
         // 20 runs: long enough to be killed half-way.
@@ -262,7 +262,7 @@ class MpiSearch : public MpiCli {
         // Batches of 3 candidates, 3 starts each; a multi-start NLopt run calls the evaluator
         // from two threads at once.
         write("ls.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 3},
-                             "objective": {"kind": "robust", "starts": 3}, "robustness": {"starts": 4}})");
+                             "objective": {"kind": "robust", "starts": 3, "inlet_starts": 0}, "robustness": {"starts": 4}})");
         write("ms.json", R"({"optimizer": "nlopt:LN_SBPLX", "optimizer_settings": {"starts": 2},
                              "objective": {"kind": "single"}, "robustness": {"starts": 4}})");
     }

@@ -15,7 +15,7 @@
 #include "core/media_generators.hpp"
 #include "objectives/tortuosity_objective.hpp"
 #include "search/evaluator.hpp"
-#include "search/optimizer.hpp"
+#include "search/registry.hpp"
 #include "search/pagmo_optimizer.hpp"
 #include "test_helpers.hpp"
 
@@ -81,9 +81,9 @@ PagmoRun run_pagmo(const Objective& obj, const std::string& name, long evaluatio
 
 TEST(Pagmo, EveryAlgorithmSpendsExactlyItsBudgetAndKeepsTheBest) {
     const TortuosityObjective obj(small_medium(), SimParams{}, test::single_objective(), 1);
-    const auto names = optimizer_list();
+    const auto names = optimizer_specs();
     int listed = 0;
-    for (const OptimizerInfo& o : names) listed += o.name.rfind("pagmo:", 0) == 0;
+    for (const OptimizerSpec& o : names) listed += o.name.rfind("pagmo:", 0) == 0;
     EXPECT_EQ(listed, static_cast<int>(pagmo_algorithms().size()));
     for (const char* required : {"cmaes", "xnes", "sade", "de", "de1220", "pso", "pso_gen", "sga", "simulated_annealing", "gaco", "bee_colony"})
         EXPECT_TRUE(std::any_of(pagmo_algorithms().begin(), pagmo_algorithms().end(),
@@ -246,7 +246,7 @@ TEST_F(PagmoCli, BestJsonOfAPagmoRunReplaysBitForBit) {
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("m.json")).code, 0);
     write("cfg.json", R"({"optimizer": "pagmo:sade", "optimizer_settings": {"population": 8}, "robustness": {"starts": 5}})");
     const test::CliRun s = run("search --quiet --medium " + path("m.json") + " --config " + path("cfg.json") +
-                               " --evaluations 40 --starts 3 --out " + path("s"));
+                               " --evaluations 40 --starts 3 --inlet-starts 0 --out " + path("s"));
     ASSERT_EQ(s.code, 0) << s.err;
     const auto best = nlohmann::json::parse(slurp(path("s/best.json")));
     EXPECT_EQ(best["optimizer"]["name"], "pagmo:sade");

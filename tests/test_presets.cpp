@@ -12,7 +12,7 @@
 #include "core/json_io.hpp"
 #include "experiments/compare/compare_config.hpp"
 #include "experiments/output/file_io.hpp"
-#include "experiments/search/search_config.hpp"
+#include "search/search_config.hpp"
 #include "experiments/sweep/sweep_config.hpp"
 
 namespace droptort {

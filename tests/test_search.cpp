@@ -14,7 +14,7 @@
 #include "objectives/tortuosity_objective.hpp"
 #include "search/evaluator.hpp"
 #include "search/nlopt_optimizer.hpp"
-#include "search/optimizer.hpp"
+#include "search/registry.hpp"
 #include "test_helpers.hpp"
 
 namespace droptort {
@@ -80,7 +80,7 @@ TEST(Evaluator, ReplayServesRecordsAndRejectsADifferentSearch) {
 
 TEST(LocalSearch, BestNeverDecreasesAndBeatsTheStartWithin200Evaluations) {
     MediumSpec spec;  // the default medium: overlapping, r = 0.05, porosity 0.7, seed 1
-    const TortuosityObjective obj(generate_medium(spec), SimParams{}, ObjectiveSettings{}, 1);
+    const TortuosityObjective obj(generate_medium(spec), SimParams{}, test::robust_objective(8), 1);
     const SearchRun r = run_search(obj, "local-search", 200);
     ASSERT_EQ(r.count, 200);
     double prev = -INFINITY;
@@ -94,7 +94,7 @@ TEST(LocalSearch, BestNeverDecreasesAndBeatsTheStartWithin200Evaluations) {
 }
 
 TEST(LocalSearch, ThreadCountDoesNotChangeTheTrace) {
-    const TortuosityObjective obj(test::random_medium(0.8, 2), SimParams{}, ObjectiveSettings{}, 3);
+    const TortuosityObjective obj(test::random_medium(0.8, 2), SimParams{}, test::robust_objective(8), 3);
     const nlohmann::json batch = {{"batch", 4}};
     SearchRun one, two;
     {
@@ -184,8 +184,9 @@ TEST(Objective, StuckIsNeverAnImprovementAndRobustCountsStuckAsZero) {
 
 TEST(Objective, RobustOffsetsAreCommonRandomNumbers) {
     const Medium m = test::random_medium(0.7, 1);
-    const TortuosityObjective a(m, SimParams{}, ObjectiveSettings{}, 5), b(m, SimParams{}, ObjectiveSettings{}, 5);
-    const TortuosityObjective c(m, SimParams{}, ObjectiveSettings{}, 6);
+    const ObjectiveSettings s = test::robust_objective(8);
+    const TortuosityObjective a(m, SimParams{}, s, 5), b(m, SimParams{}, s, 5);
+    const TortuosityObjective c(m, SimParams{}, s, 6);
     EXPECT_EQ(a.start_xs(), b.start_xs());
     EXPECT_NE(a.start_xs(), c.start_xs());
     for (double x : a.start_xs()) EXPECT_LE(std::abs(x - 0.5), 1e-3);
@@ -199,7 +200,7 @@ TEST(Objective, InletStartsSpanTheWidthAfterTheJitterStarts) {
     ObjectiveSettings s;
     s.starts = 3;
     s.inlet_starts = 5;
-    const TortuosityObjective plain(m, SimParams{}, ObjectiveSettings{.starts = 3}, 7), mixed(m, SimParams{}, s, 7);
+    const TortuosityObjective plain(m, SimParams{}, test::robust_objective(3), 7), mixed(m, SimParams{}, s, 7);
     ASSERT_EQ(mixed.start_xs().size(), 8u);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(mixed.start_xs()[k], plain.start_xs()[k]);
     for (int k = 0; k < 5; ++k) {
@@ -212,10 +213,10 @@ TEST(Objective, InletStartsSpanTheWidthAfterTheJitterStarts) {
     again.offsets = stored["offsets"].get<std::vector<double>>();
     again.inlet_offsets = stored["inlet_offsets"].get<std::vector<double>>();
     EXPECT_EQ(TortuosityObjective(m, SimParams{}, again, 99).start_xs(), mixed.start_xs());
+    // With the single objective the inlet starts are a setting given where it does not apply.
+    EXPECT_THROW(objective_settings_from_json({{"kind", "single"}, {"inlet_starts", 5}}, "objective"), InputError);
+    EXPECT_EQ(TortuosityObjective(m, SimParams{}, test::single_objective(), 7).start_xs().size(), 1u);
     ObjectiveSettings bad = s;
-    bad.kind = "single";
-    EXPECT_THROW(bad.validate(), InputError);
-    bad = s;
     bad.inlet_offsets = {0.5, 1.0, 0.0, 0.0, 0.0};
     EXPECT_THROW(bad.validate(), InputError);
 }
@@ -341,7 +342,7 @@ TEST(Registry, UnknownNamesAndSettingsNameTheField) {
     } catch (const InputError& e) {
         EXPECT_EQ(e.field(), "optimizer_settings.batch");
     }
-    EXPECT_GE(optimizer_list().size(), 14u);
+    EXPECT_GE(optimizer_specs().size(), 14u);
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ protected:
     void SetUp() override {
         CliTest::SetUp();
         ASSERT_EQ(run("generate --porosity 0.8 --seed 2 --out " + path("m.json")).code, 0);
-        write("b.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 2}})");
+        write("b.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 2},
+                           "objective": {"starts": 8, "inlet_starts": 0}})");
     }
     std::string search(const std::string& out, const std::string& extra) const {
         return "search --quiet --medium " + path("m.json") + " --out " + path(out) + " " + extra;
@@ -42,7 +43,7 @@ protected:
 };
 
 TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
-    const std::string opts = "--evaluations 30 --starts 4 --held-out-starts 5 --config " + path("cfg.json");
+    const std::string opts = "--evaluations 30 --starts 4 --inlet-starts 0 --held-out-starts 5 --config " + path("cfg.json");
     write("cfg.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 3}})");
     ASSERT_EQ(run(search("a", opts + " --threads 1")).code, 0) << slurp(path("stderr"));
     ASSERT_EQ(run(search("b", opts + " --threads 2")).code, 0);
@@ -64,7 +65,7 @@ TEST_F(SearchCli, OneAndTwoThreadsGiveIdenticalResults) {
 }
 
 TEST_F(SearchCli, BestJsonReplaysBitForBit) {
-    ASSERT_EQ(run(search("s", "--evaluations 25 --starts 3")).code, 0);
+    ASSERT_EQ(run(search("s", "--evaluations 25 --starts 3 --inlet-starts 0")).code, 0);
     const json s = best("s");
     for (const json& level : s["robustness"]) EXPECT_EQ(level["starts"].get<int>(), 50);  // the default N
     const CliRun r = run("simulate --medium " + path("s/best.json") + " --replay");
@@ -153,9 +154,10 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
     expect_one_line_error(run("search --objective robust" + resume),
                           "--objective: differs from the saved search (saved \"single\", given \"robust\")");
     expect_one_line_error(run("search --optimizer random-search" + resume), "--optimizer: differs");
-    expect_one_line_error(run("search --starts 3" + resume), "--starts: differs from the saved search (saved 8, given 3)");
-    expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: differs from the saved search (saved 0.001, given 0.01)");
-    expect_one_line_error(run("search --inlet-starts 2" + resume), "--inlet-starts: differs from the saved search (saved 0, given 2)");
+    // The saved search has the single objective: the robust objective's flags do not apply.
+    expect_one_line_error(run("search --starts 3" + resume), "--starts: is not used with these settings");
+    expect_one_line_error(run("search --jitter 0.01" + resume), "--jitter: is not used with these settings");
+    expect_one_line_error(run("search --inlet-starts 2" + resume), "--inlet-starts: is not used with these settings");
     expect_one_line_error(run("search --held-out-starts 4" + resume),
                           "--held-out-starts: differs from the saved search (saved 3, given 4)");
     ASSERT_EQ(run("generate --porosity 0.8 --seed 3 --out " + path("other.json")).code, 0);
@@ -175,7 +177,7 @@ TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
                           "--config: differs from the saved search at objective.kind");
     ASSERT_EQ(run("search --quiet --medium " + path("m.json") + " " + opts + resume).code, 0) << slurp(path("stderr"));
     // Equal values pass, budget flags extend (the search is complete at 30: nothing to add).
-    ASSERT_EQ(run("search --quiet --seed 5 --starts 8 --jitter 0.001 --inlet-starts 0 --held-out-starts 3" + resume).code, 0)
+    ASSERT_EQ(run("search --quiet --seed 5 --objective single --held-out-starts 3" + resume).code, 0)
         << slurp(path("stderr"));
     EXPECT_EQ(best("part")["value"], best("full")["value"]);
     // --held-out-starts is the config's robustness.starts: the same search from the flag gives
@@ -283,7 +285,8 @@ TEST_F(SearchCli, BadConfigsExit2NamingTheField) {
     expect_one_line_error(run(search("x", "--config " + path("setting.json"))), "optimizer_settings.step: must be");
     expect_one_line_error(run(search("x", "--config " + path("budget.json"))), "budget.evaluations: must be");
     expect_one_line_error(run(search("x", "--config " + path("broken.json"))), "not valid JSON");
-    expect_one_line_error(run(search("x", "--optimizer nlopt:LN_NOPE")), "unknown NLopt algorithm");
+    expect_one_line_error(run(search("x", "--optimizer nlopt:LN_NOPE")),
+                          "--optimizer: unknown optimizer \"nlopt:LN_NOPE\" (did you mean \"nlopt:");
     expect_one_line_error(run(search("x", "--objective double")), "--objective: must be");
     expect_one_line_error(run("search --out " + path("empty") + " --resume"), "no search to resume");
     EXPECT_FALSE(fs::exists(path("x/best.json")));

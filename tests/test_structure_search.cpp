@@ -59,7 +59,7 @@ protected:
     // A config file for method m with a budget and a small held-out report.
     std::string config(const Method& m, long evaluations, const std::string& extra = "") const {
         const std::string file = m.name + "-" + std::to_string(evaluations) + ".json";
-        write(file, "{" + m.config + R"(, "objective": {"starts": 4}, "robustness": {"starts": )" + std::to_string(10 / kShrink) +
+        write(file, "{" + m.config + R"(, "objective": {"starts": 4, "inlet_starts": 0}, "robustness": {"starts": )" + std::to_string(10 / kShrink) +
                           R"(}, "budget": {"evaluations": )" + std::to_string(evaluations) + "}" + extra + "}");
         return path(file);
     }

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "core/version.hpp"
+
 namespace droptort {
 
 struct GlobalOptions {
@@ -21,7 +23,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global);
 Command add_optimizers_command(CLI::App& app, const GlobalOptions& global);
 Command add_sweep_command(CLI::App& app, const GlobalOptions& global);
 Command add_compare_command(CLI::App& app, const GlobalOptions& global);
+Command add_reference_command(CLI::App& app, const GlobalOptions& global);
 
-std::string version_string();
 
 }  // namespace droptort

@@ -8,7 +8,7 @@
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
 #include "objectives/tortuosity_objective.hpp"
-#include "experiments/output/best_file.hpp"
+#include "search/best_file.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/output/file_io.hpp"
 #include "experiments/cli/medium_options.hpp"

@@ -8,13 +8,12 @@
 
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search/search_config.hpp"
+#include "search/search_session.hpp"
 #include "experiments/compare/statistics.hpp"
 #include "experiments/sweep/sweep.hpp"
-#include "objectives/search_objective.hpp"
 #include "objectives/search_space.hpp"
 #include "search/evaluator.hpp"
-#include "search/optimizer.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
@@ -131,49 +130,52 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
                           const RunKey& k, Progress* progress) {
     const CompareObjective& ob = c.objectives[static_cast<std::size_t>(k.objective)];
     const CompareOptimizer& oa = c.optimizers[static_cast<std::size_t>(k.optimizer)];
-    const std::uint64_t seed = search_seed(c, k);
-    const Medium& start = instances[static_cast<std::size_t>(k.instance)];
-    const SearchObjective space(start, c.params, ob.settings, seed, 0.0, oa.encoding);
-    const Objective& objective = space.objective();
-    const auto optimizer = make_optimizer(oa.name, oa.settings);
-    Budget budget;
-    budget.max_evaluations = c.evaluations;
-    budget.progress = progress;
-    Evaluator ev(objective, budget);
+    SearchConfig sc;
+    sc.params = c.params;
+    sc.objective = ob.settings;
+    sc.optimizer = oa.name;
+    sc.optimizer_settings = oa.settings;
+    sc.encoding = oa.encoding;
+    sc.evaluations = c.evaluations;
+    sc.evaluations_given = true;
+    sc.robustness = c.held_out;
+    sc.seed = search_seed(c, k);
+    SearchSession session(sc, instances[static_cast<std::size_t>(k.instance)]);
+    if (progress) session.count_into(progress);
 
     RunResult r;
     r.run = k.run;
     TracePoint last;
     bool last_kept = true;
     double best = NAN;
-    ev.set_sink([&](const EvalRecord& e) {  // called in evaluation order
+    SearchHooks hooks;
+    hooks.trace = [&](const EvalRecord& e) {  // called in evaluation order
         last = {e.index, e.wall, e.e.value, e.best, e.e.feasible, e.e.status};
         const bool improved = std::isfinite(e.best) && !(e.best <= best);
         last_kept = e.index == 1 || improved;
         if (last_kept) r.trace.push_back(last);
         if (std::isfinite(e.best)) best = e.best;
-    });
-    ev.evaluate_start();
-    optimizer->run(ev, seed);
+    };
+    session.set_hooks(std::move(hooks));
+    const SearchOutcome o = session.run();
+    if (o.error) std::rethrow_exception(o.error);
     if (!last_kept) r.trace.push_back(last);
 
-    r.evaluations = ev.count();
-    r.stop_reason = ev.stop_reason();
-    r.wall_seconds = ev.elapsed();
-    r.start_value = ev.evaluate_start()->value;  // cached: no new evaluation
-    // With no feasible evaluation the recommendation is the start layout itself.
-    std::vector<double> layout = objective.space().start;
+    r.evaluations = o.evaluations;
+    r.stop_reason = o.stop_reason;
+    r.wall_seconds = o.wall_seconds;
+    r.start_value = o.start ? o.start->value : NAN;
+    // With no feasible evaluation the recommendation is the start layout itself (the outcome's).
     r.best_value = r.best_tortuosity = r.best_porosity = r.best_stuck_fraction = NAN;
-    if (const auto& b = ev.best()) {
-        layout = b->layout;
-        r.best_value = b->e.value;
-        r.best_evaluation = b->index;
-        r.best_tortuosity = b->e.tortuosity;
-        r.best_porosity = b->e.porosity;
-        r.best_stuck_fraction = b->e.stuck_fraction;
+    if (o.best) {
+        r.best_value = o.best->e.value;
+        r.best_evaluation = o.best->index;
+        r.best_tortuosity = o.best->e.tortuosity;
+        r.best_porosity = o.best->e.porosity;
+        r.best_stuck_fraction = o.best->e.stuck_fraction;
     }
-    r.best_layout = space.full_layout(layout);
-    r.held_out = held_out_robustness(with_layout(start, r.best_layout), c.params, c.held_out, seed);
+    r.best_layout = o.best_layout;
+    r.held_out = o.held_out;
     for (const RobustnessLevel& l : r.held_out)
         if (!l.inlet && l.epsilon == c.headline_epsilon) r.headline = l.mean;
     return r;

@@ -8,8 +8,8 @@
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search/search_config.hpp"
-#include "search/optimizer.hpp"
+#include "search/search_config.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 

@@ -8,7 +8,9 @@ from typing import Optional
 
 import numpy as np
 
-from . import Medium, SearchResult, SimResult, simulate
+from .medium import Medium
+from .session import SearchResult
+from .simulation import SimResult, simulate
 
 
 def _wrapped_segments(x: np.ndarray, y: np.ndarray, width: float, periodic: bool):
@@ -81,5 +83,9 @@ def draw_search(result: SearchResult, *, ax=None, title: Optional[str] = None):
     replay = simulate(m, [0.5 * m.width], result.params, record_path=True)
     if title is None:
         title = (f"{result.best['optimizer']['name']}, {result.best['objective']['name']}: value {result.value:.4f}, "
-                 f"T(middle) {result.tortuosity:.4f}, held-out mean {result.robustness[-1]['mean']:.4f}")
+                 f"T(middle) {result.tortuosity:.4f}")
+        for name in ("1e-3", "inlet"):  # the held-out levels by name (a report may lack one)
+            if name in result.held_out:
+                level = result.held_out[name]
+                title += f", held out {name} {level.mean:.4f}"
     return draw(m, replay, ax=ax, title=title)

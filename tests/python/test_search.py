@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 CONFIG = {"schema": "droptort.search/1", "optimizer": "local-search", "optimizer_settings": {"batch": 2},
-          "objective": {"kind": "robust", "starts": 4, "jitter": 1e-3}, "budget": {"evaluations": 24},
+          "objective": {"kind": "robust", "starts": 4, "jitter": 1e-3, "inlet_starts": 0}, "budget": {"evaluations": 24},
           "robustness": {"starts": 6}, "seed": 5}
 
 
@@ -45,7 +45,8 @@ def test_keywords_and_medium_equal_cli_flags(droptort, cli, tmp_path):
 
 
 def test_optimizers_equal_cli(droptort, cli):
-    names = [line.split()[0] for line in cli("optimizers").stdout.splitlines() if line.strip()]
+    listing = cli("optimizers").stdout.split("\n\n")[0]  # the names, then a note after a blank line
+    names = [line.split()[0] for line in listing.splitlines() if line.strip()]
     assert droptort.optimizers() == names and "local-search" in names
     assert set(droptort.optimizers(describe=True)) == set(names)
 

@@ -1,7 +1,10 @@
 #pragma once
 // Everything a `droptort search` run is: one JSON document (droptort.search/1), every field
 // optional with a default, flags overriding it. The resolved config is saved beside the
-// results so that --resume continues exactly the same search.
+// results so that --resume continues exactly the same search. Its defaults are the one default
+// search (`droptort search` without flags, droptort.search() and the main job alike; `droptort
+// search --print-config` prints it): the ramp search with the robust objective over 16 starts
+// at the middle and 16 across the inlet, 3 000 evaluations.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -27,7 +30,7 @@ struct SearchConfig {
     nlohmann::json optimizer_settings = nlohmann::json::object();
     // The budget: whichever of evaluations and seconds comes first. A time budget alone
     // (seconds > 0, evaluations never given) means no evaluation limit: apply_budget_defaults.
-    long evaluations = 2000;
+    long evaluations = 3000;
     bool evaluations_given = false;  // by the config or a flag (not written: the saved config gives it)
     double seconds = 0.0;         // 0: no time limit
     std::optional<double> target;
@@ -43,12 +46,14 @@ inline constexpr long kUnlimitedEvaluations = 1000000000L;
 void apply_budget_defaults(SearchConfig& c);
 
 // Parses a config document strictly (unknown keys and wrong types name their path) and
-// applies apply_budget_defaults.
-SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where);
+// applies apply_budget_defaults. 'written_by_droptort': a search's own saved config.json
+// (see objective_settings_from_json).
+SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where,
+                                     bool written_by_droptort = false);
+// The optimizer's settings checked against its table and resolved (every default filled
+// in), as --print-config and config.json show them. InputError names a bad one.
+void resolve_optimizer_settings(SearchConfig& c);
 nlohmann::json search_config_to_json(const SearchConfig& c);
-// The "objective" section alone (also stored in a best.json); validated. Its writer,
-// objective_settings_to_json, is beside ObjectiveSettings (objectives/tortuosity_objective.hpp).
-ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path);
 // The embedded default medium: overlapping discs, r = 0.05, target porosity 0.7, seed 1.
 Medium default_medium();
 // The config's medium (file paths relative to the working directory).

@@ -1,39 +1,15 @@
-#include "experiments/search/search_config.hpp"
+#include "search/search_config.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
 #include "core/media_generators.hpp"
-#include "experiments/output/file_io.hpp"
+#include "core/json_file.hpp"
+#include "search/registry.hpp"
 
 namespace droptort {
 
-ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path) {
-    JsonObject o(j, path);
-    ObjectiveSettings s;
-    o.get("kind", s.kind);
-    o.get("starts", s.starts);
-    o.get("jitter", s.jitter);
-    o.get("offsets", s.offsets);
-    o.get("inlet_starts", s.inlet_starts);
-    o.get("inlet_offsets", s.inlet_offsets);
-    o.get("stuck_value", s.stuck_value);
-    o.get("max_stuck_fraction", s.max_stuck_fraction);
-    o.get("porosity_tolerance", s.porosity_tolerance);
-    o.get("infeasible", s.infeasible);
-    o.get("penalty", s.penalty);
-    double ignored;
-    o.get("start_porosity", ignored);  // written by best.json for information; recomputed
-    o.finish();
-    try {
-        s.validate();
-    } catch (const InputError& e) {
-        throw e.renamed(o.path_of(e.field().c_str()));
-    }
-    return s;
-}
-
-SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where) {
+SearchConfig search_config_from_json(const nlohmann::json& j, const std::string& where, bool written_by_droptort) {
     JsonObject o(j, where);
     SearchConfig c;
     std::string schema;
@@ -45,7 +21,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
         c.medium = *m;
     }
     if (const nlohmann::json* p = o.raw("params")) c.params = params_from_json(*p, SimParams{}, o.path_of("params"));
-    if (const nlohmann::json* ob = o.raw("objective")) c.objective = objective_settings_from_json(*ob, o.path_of("objective"));
+    if (const nlohmann::json* ob = o.raw("objective")) c.objective = objective_settings_from_json(*ob, o.path_of("objective"), written_by_droptort);
     o.get("optimizer", c.optimizer);
     if (const nlohmann::json* s = o.raw("optimizer_settings")) {
         if (!s->is_object()) throw InputError(o.path_of("optimizer_settings"), "must be an object");
@@ -70,14 +46,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
             throw InputError(ro.path_of("distance"), "must be in [0, 10] (0: every grain moves)");
     }
     if (const nlohmann::json* e = o.raw("encoding")) c.encoding = encoding_settings_from_json(*e, o.path_of("encoding"));
-    if (const nlohmann::json* r = o.raw("robustness")) {
-        JsonObject ro(*r, o.path_of("robustness"));
-        ro.get("starts", c.robustness.starts);
-        ro.get("epsilons", c.robustness.epsilons);
-        ro.get("inlet", c.robustness.inlet);
-        ro.finish();
-        c.robustness.validate();
-    }
+    if (const nlohmann::json* r = o.raw("robustness")) c.robustness = robustness_settings_from_json(*r, o.path_of("robustness"));
     o.get("seed", c.seed);
     o.finish();
     apply_budget_defaults(c);
@@ -86,6 +55,10 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
 
 void apply_budget_defaults(SearchConfig& c) {
     if (c.seconds > 0.0 && !c.evaluations_given) c.evaluations = kUnlimitedEvaluations;
+}
+
+void resolve_optimizer_settings(SearchConfig& c) {
+    c.optimizer_settings = make_optimizer(c.optimizer, c.optimizer_settings)->settings();
 }
 
 nlohmann::json search_config_to_json(const SearchConfig& c) {
@@ -98,10 +71,7 @@ nlohmann::json search_config_to_json(const SearchConfig& c) {
                         {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
                         {"restrict", {{"distance", c.restrict_distance}}},
                         {"encoding", encoding_settings_to_json(c.encoding)},
-                        {"robustness",
-                         {{"starts", c.robustness.starts},
-                          {"epsilons", c.robustness.epsilons},
-                          {"inlet", c.robustness.inlet}}},
+                        {"robustness", robustness_settings_to_json(c.robustness)},
                         {"seed", c.seed}};
     if (c.target) j["budget"]["target"] = *c.target;
     return j;

@@ -1,9 +1,9 @@
-#include "experiments/output/best_file.hpp"
+#include "search/best_file.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_io.hpp"
 #include "core/json_object.hpp"
-#include "experiments/search/search_config.hpp"
+#include "objectives/tortuosity_objective.hpp"
 
 namespace droptort {
 
@@ -17,7 +17,7 @@ BestFile read_best_file(const nlohmann::json& j, const std::string& where) {
     nlohmann::json settings = j.at("objective").at("settings");
     settings.erase("free_grains");  // a restricted search's note, not a setting
     settings.erase("encoding");     // an encoded search's; best.json holds the decoded layout
-    b.objective = objective_settings_from_json(settings, where + ".objective.settings");
+    b.objective = objective_settings_from_json(settings, where + ".objective.settings", true);
     if (!j.at("value").is_number() || !j.at("tortuosity").is_number())
         throw InputError(where, "value and tortuosity must be numbers");
     b.value = j["value"].get<double>();

@@ -1,8 +1,8 @@
-#include "experiments/search/search_checkpoint.hpp"
+#include "search/search_checkpoint.hpp"
 
 #include "core/input_error.hpp"
 #include "core/json_object.hpp"
-#include "experiments/output/file_io.hpp"
+#include "core/json_file.hpp"
 
 namespace droptort {
 

@@ -1,4 +1,4 @@
-#include "experiments/cli/commands.hpp"
+#include "core/version.hpp"
 
 namespace droptort {
 
