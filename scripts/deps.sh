@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages droptort needs, only those that are missing.
-# Usage: scripts/deps.sh [extra-package ...]
+# Usage: scripts/deps.sh [--docs] [extra-package ...]
+#   --docs: the documentation's packages (scripts/docs.sh) instead of the build's
 set -euo pipefail
+docs=(python3-sphinx python3-myst-parser python3-breathe doxygen python3-numpydoc python3-sphinx-rtd-theme)
 packages=(
   cmake g++ ninja-build pkg-config git
   clang-14 libclang-rt-14-dev
@@ -11,6 +13,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   "$@"
 )
+[ "${1:-}" = "--docs" ] && packages=("${docs[@]}" "${@:2}")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
