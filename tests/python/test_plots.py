@@ -1,6 +1,7 @@
 """experiments/plots/: the scripts that draw and tabulate committed results, run on copies of
 them, and the one temp-file-and-rename writer (published.py) they all write through."""
 import filecmp
+import json
 import os
 import shutil
 import subprocess
@@ -91,8 +92,11 @@ def test_plot_sweep_draws_the_four_figures_of_the_committed_sweep(tmp_path):
     assert leftovers(tmp_path) == []
 
 
+COMPARE_FILES = ("summary.json", "curves.csv", "ecdf.csv", "runs.csv", "traces.csv")
+
+
 def test_plot_compare_draws_three_plots_per_objective_of_the_committed_comparison(tmp_path):
-    for name in ("summary.json", "curves.csv", "ecdf.csv", "runs.csv"):
+    for name in COMPARE_FILES:
         shutil.copy(os.path.join(RESULTS, "compare", name), tmp_path)
     r = run("plot_compare.py", tmp_path)
     assert r.returncode == 0, r.stderr
@@ -102,6 +106,107 @@ def test_plot_compare_draws_three_plots_per_objective_of_the_committed_compariso
     assert len(committed) == 6
     assert all(is_png(tmp_path / "plots" / p) for p in committed)
     assert leftovers(tmp_path) == []
+
+
+def committed_comparison():
+    import plot_compare
+    d = os.path.join(RESULTS, "compare")
+    summary = json.load(open(os.path.join(d, "summary.json")))
+    return plot_compare, d, summary, plot_compare.comparison_looks(summary)
+
+
+def test_one_hue_per_family_and_one_look_per_optimizer_whatever_the_order():
+    import optimizer_style as st
+    _, _, summary, looks = committed_comparison()
+    entries = [(o["label"], o["name"], "encoding" in o) for o in summary["config"]["optimizers"]]
+    assert set(looks) == {e[0] for e in entries}
+    for label, name, _ in entries:
+        assert looks[label].family == st.family(name) and looks[label].color in st.PALETTES[looks[label].family]
+    assert {looks[x].family for x in ("chains-cmaes", "ramps-cmaes", "pagmo:cmaes")} == {"pagmo"}
+    assert looks["local-search"].family == "paper" and looks["random-search"].family == "baseline"
+    assert {looks[x].family for x in ("ramp-search", "path-guided", "beam", "map-elites")} == {"structure"}
+    # no two optimizers look alike, and no colour is shared across families
+    assert len({(v.color, v.linestyle, v.marker) for v in looks.values()}) == len(looks)
+    for a, b in zip(st.FAMILIES, st.FAMILIES[1:]):
+        assert not set(st.PALETTES[a]) & set(st.PALETTES[b])
+    # the look follows the set of optimizers compared, not the config's order
+    assert st.looks(list(reversed(entries))) == looks
+
+
+def test_the_ecdf_from_the_traces_is_the_one_droptort_compare_wrote():
+    """With the objective's own targets, the plot's ECDF equals ecdf.csv at every evaluation."""
+    pc, d, summary, _ = committed_comparison()
+    traces = pc.run_traces(pc.rows(os.path.join(d, "traces.csv")))
+    written = pc.grouped(pc.rows(os.path.join(d, "ecdf.csv")))
+    for info in summary["objectives"]:
+        obj = info["objective"]
+        for opt, rs in written[obj].items():
+            hits = [pc.first_hit(t, x) for t in traces[obj][opt].values() for x in info["targets"]]
+            at = [int(r["evaluation"]) for r in rs]
+            assert pc.ecdf(hits, at) == [float(r["fraction"]) for r in rs], (obj, opt)
+
+
+def test_derived_ecdf_targets_reach_the_best_optimizers_level():
+    pc, _, summary, _ = committed_comparison()
+    for info in summary["objectives"]:
+        targets, how = pc.ecdf_targets(info)
+        best = max(o["final_best"]["median"] for o in info["optimizers"])
+        ramp = next(o for o in info["optimizers"] if o["optimizer"] == "ramp-search")
+        assert targets[0] == info["targets"][0] and targets[-1] == best == ramp["final_best"]["median"]
+        assert len(targets) == 10 and targets == sorted(targets) and "best optimizer" in how
+        assert max(info["targets"]) < 2.6 < targets[-1]  # droptort's deciles stop far below it
+    given = dict(summary["objectives"][0], targets=[1.5, 2.0], targets_derived=False)
+    assert pc.ecdf_targets(given) == ([1.5, 2.0], "given")
+
+
+def legend_texts(fig):
+    return [t.get_text() for ax in fig.axes for t in (ax.get_legend().get_texts() if ax.get_legend() else [])]
+
+
+def test_every_plot_gives_an_optimizer_its_look_and_every_legend_names_every_mark():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.colors as mc
+    import matplotlib.pyplot as plt
+    pc, d, summary, looks = committed_comparison()
+    info = {o["objective"]: o for o in summary["objectives"]}
+    budget = summary["config"]["budget"]["evaluations"]
+    obj = "robust"
+    curves = pc.grouped(pc.rows(os.path.join(d, "curves.csv")))[obj]
+    traces = pc.run_traces(pc.rows(os.path.join(d, "traces.csv")))[obj]
+    targets, how = pc.ecdf_targets(info[obj])
+    held = {}
+    for r in pc.rows(os.path.join(d, "runs.csv")):
+        if r["objective"] == obj:
+            held.setdefault(r["optimizer"], []).append(float(r["heldout"]))
+    figures = [pc.best_so_far_figure(obj, curves, looks, budget),
+               pc.ecdf_figure(obj, traces, looks, budget, targets, how)]
+    for fig in figures:
+        lines = {l.get_label(): l for l in fig.axes[0].get_lines() if not l.get_label().startswith("_")}
+        assert set(lines) == set(looks)
+        for label, line in lines.items():
+            assert mc.to_hex(line.get_color()) == mc.to_hex(looks[label].color), label
+            assert (line.get_linestyle(), line.get_marker()) == (mc_style(looks[label].linestyle), looks[label].marker)
+        texts = legend_texts(fig)
+        assert set(looks) <= set(texts)
+        assert {"the paper's local search:", "baseline:", "structure-finding:", "NLopt:", "pagmo2:"} <= set(texts)
+        plt.close(fig)
+    fig = pc.held_out_figure(obj, held, info[obj]["ranking"], looks, summary["headline"])
+    ax = fig.axes[0]
+    order = [t.get_text() for t in ax.get_xticklabels()]
+    assert set(order) == set(looks)
+    boxes = [p for p in ax.patches]
+    assert [mc.to_hex(b.get_facecolor()) for b in boxes] == [mc.to_hex(looks[o].color) for o in order]
+    texts = legend_texts(fig)
+    for mark in ("box: middle half of the runs (IQR)", "line in the box: median", "triangle: mean",
+                 "whiskers: runs within 1.5 IQR of the box", "dot: one run", "structure-finding", "NLopt", "pagmo2"):
+        assert mark in texts
+    plt.close(fig)
+
+
+def mc_style(linestyle):
+    """matplotlib's name of a line style as Line2D.get_linestyle() returns it."""
+    return {"-": "-", "--": "--", "-.": "-.", ":": ":"}[linestyle]
 
 
 def test_plot_convergence_rebuilds_the_committed_tables_from_the_sweep_summaries(tmp_path):
