@@ -59,7 +59,8 @@ def load_listing(json_file, exe):
         raise ListingError(f"not a JSON listing: {e}") from None
     check(listing)
     if where is None:
-        where = f"`droptort reference --json` of droptort {listing['version']}"
+        v = str(listing["version"])
+        where = f"`droptort reference --json` of {v if v.startswith('droptort') else 'droptort ' + v}"
     return listing, where
 
 
@@ -87,7 +88,7 @@ def check(listing):
             for k in ("name", "type", "default", "range", "doc"):
                 need(s, k, f"optimizers[{i}].settings[{j}]")
     for j, s in enumerate(need(need(listing, "objective", "listing"), "settings", "objective")):
-        for k in ("name", "type", "default", "range", "doc", "applies"):
+        for k in ("name", "type", "default", "range", "doc"):  # "applies" is optional: absent, always
             need(s, k, f"objective.settings[{j}]")
     for j, f in enumerate(need(need(listing, "record", "listing"), "fields", "record")):
         for k in ("name", "json", "type", "csv", "doc"):
@@ -162,13 +163,13 @@ def family_page(title, intro, optimizers, where):
 
 
 def objective_page(listing, where):
-    rows = [[code(x["name"]), x["type"], x["default"], x["range"], x["applies"], x["doc"]]
+    rows = [[code(x["name"]), x["type"], x["default"], x["range"], x.get("applies") or "always", x["doc"]]
             for x in listing["objective"]["settings"]]
     return "\n".join([
         "# Objective settings\n", note(where),
         "The settings of a search's objective (the `objective` object of a `droptort.search/1` "
-        "config, and of each entry of a comparison's `objectives`); `applies` says which kind of "
-        "objective reads it.\n",
+        "config, and of each entry of a comparison's `objectives`); `applies` says when a setting is "
+        "read.\n",
         table(["setting", "type", "default", "allowed", "applies", "what it does"], rows)])
 
 

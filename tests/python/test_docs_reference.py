@@ -164,3 +164,28 @@ def test_every_family_has_a_page_even_when_the_listing_has_none_of_it(tmp_path, 
     path.write_text(json.dumps(listing))
     gen.main(["--json", str(path), "--out", str(tmp_path / "r")])
     assert (tmp_path / "r" / f"optimizers-{family}.md").exists()
+
+
+def test_applies_is_optional_and_means_always(tmp_path):
+    listing = sample()
+    listing["objective"]["settings"].append(
+        {"name": "stuck_value", "type": "number", "default": 0.0, "range": "any finite number", "doc": "T of a stuck start"})
+    path = tmp_path / "l.json"
+    path.write_text(json.dumps(listing))
+    assert gen.main(["--json", str(path), "--out", str(tmp_path / "r")]) == 0
+    row = table_row(generated(tmp_path / "r")["objective.md"], "stuck_value")
+    assert row and "| always |" in row
+
+
+def test_the_executables_own_listing_reaches_the_pages_when_it_prints_one(tmp_path, monkeypatch):
+    """The build's droptort (or $DROPTORT_EXE), once it prints `reference --json`."""
+    import subprocess
+    from conftest import EXE
+    if not os.access(EXE, os.X_OK):
+        pytest.skip(f"no executable {EXE}")
+    p = subprocess.run([EXE, "reference", "--json"], capture_output=True, text=True)
+    if p.returncode != 0:
+        pytest.skip("this droptort does not print `reference --json` yet")
+    monkeypatch.setenv("DROPTORT_EXE", EXE)
+    assert gen.main(["--out", str(tmp_path)]) == 0
+    assert missing(json.loads(p.stdout), generated(tmp_path)) == []
