@@ -28,6 +28,25 @@ def leftovers(folder):
     return [os.path.join(d, f) for d, _, fs in os.walk(folder) for f in fs if ".tmp" in f]
 
 
+def same_table(a, b, rel):
+    """Two CSV files with the same cells, numbers equal to a relative `rel`."""
+    import csv
+    with open(a, newline="") as fa, open(b, newline="") as fb:
+        ra, rb = list(csv.reader(fa)), list(csv.reader(fb))
+    if [len(r) for r in ra] != [len(r) for r in rb]:
+        return False
+    for x, y in zip((c for r in ra for c in r), (c for r in rb for c in r)):
+        try:
+            fx, fy = float(x), float(y)
+        except ValueError:
+            if x != y:
+                return False
+            continue
+        if not (fx == fy or abs(fx - fy) <= rel * max(abs(fx), abs(fy))):
+            return False
+    return True
+
+
 def is_png(path):
     with open(path, "rb") as f:
         return f.read(8) == PNG_MAGIC
@@ -219,8 +238,10 @@ def test_plot_convergence_rebuilds_the_committed_tables_from_the_sweep_summaries
     shutil.copy(os.path.join(RESULTS, "summary.json"), tmp_path)  # the default Fig. 4 it shifts
     r = run("plot_convergence.py", out)
     assert r.returncode == 0, r.stderr
-    for table in ("convergence.csv", "fig4_shifted.csv"):
-        assert filecmp.cmp(out / table, os.path.join(source, table), shallow=False), table
+    assert filecmp.cmp(out / "convergence.csv", os.path.join(source, "convergence.csv"), shallow=False)
+    # The shifted fit goes through numpy's least squares, whose last bits depend on the BLAS build
+    # and the CPU: the same text, and the numbers to 1e-12.
+    assert same_table(out / "fig4_shifted.csv", os.path.join(source, "fig4_shifted.csv"), rel=1e-12)
     for png in ("dt.png", "variants.png", "fig4.png"):
         assert is_png(out / png), png
     assert leftovers(tmp_path) == []
