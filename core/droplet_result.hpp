@@ -1,5 +1,5 @@
 #pragma once
-// What one droplet's traversal measured (DESIGN §3).
+// What one droplet's traversal measured (docs/model.md#measurements).
 #include <string>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Force kernels (DESIGN §1): gravity, damped springs (Eq. 2), ideal-gas pressure (Eqs. 3-5),
+// Force kernels (docs/model.md#the-droplet-model): gravity, damped springs (Eq. 2), ideal-gas pressure (Eqs. 3-5),
 // plus the collision penalty forces left by the last collision pass.
 #include "core/droplet.hpp"
 #include "core/sim_params.hpp"

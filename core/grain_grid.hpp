@@ -1,5 +1,5 @@
 #pragma once
-// Uniform-grid broadphase over the grains (DESIGN §2): each cell pre-lists every grain (and
+// Uniform-grid broadphase over the grains (docs/model.md#media): each cell pre-lists every grain (and
 // periodic image) whose disc comes within one maximum radius of the cell, so a point's
 // candidates are one cell's list and collision cost does not grow with the grain count.
 #include <vector>

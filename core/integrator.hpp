@@ -1,5 +1,5 @@
 #pragma once
-// Velocity Verlet (kick-drift-kick) with the paper's step order (DESIGN §1):
+// Velocity Verlet (kick-drift-kick) with the paper's step order (docs/model.md#the-droplet-model):
 // half kick + drift -> constraints -> collisions -> forces -> half kick.
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// JSON documents of DESIGN §5: droptort.medium/1, SimParams, droptort.result/1.
+// JSON documents of docs/formats.md: droptort.medium/1, SimParams, droptort.result/1.
 // Doubles are written in their shortest exact form and read back bit for bit.
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Random media (DESIGN §2): overlapping discs (Boolean model) and non-overlapping discs by
+// Random media (docs/model.md#media): overlapping discs (Boolean model) and non-overlapping discs by
 // random sequential addition. Each is a plain spec with defaults and a generate function.
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// A porous medium: disc grains in the box [0,W] x [0,H], periodic in x by default (DESIGN §2).
+// A porous medium: disc grains in the box [0,W] x [0,H], periodic in x by default (docs/model.md#media).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Physical and numerical parameters of one droplet simulation (DESIGN §1, §3).
+// Physical and numerical parameters of one droplet simulation (docs/model.md#default-parameters, #stuck-and-failed).
 // Defaults are the paper's appendix set; default_sim_params() is the documented default.
 #include <string>
 

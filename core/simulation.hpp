@@ -33,7 +33,7 @@ struct SimOptions {
     SimdIsa simd = SimdIsa::automatic;  // the batch kernel's instruction set (tests force others)
 };
 
-// Default start: centre at H + r_max + 1.6 R0, above every grain (DESIGN §3).
+// Default start: centre at H + r_max + 1.6 R0, above every grain (docs/model.md#measurements).
 double start_height(const Medium& m, const SimParams& p);
 
 // The free-fall equilibrium ring. Uniform gravity does not deform the ring, so this relaxes

@@ -1,5 +1,5 @@
 #pragma once
-// How one droplet's traversal is measured and how it ends (DESIGN §3), shared by the scalar
+// How one droplet's traversal is measured and how it ends (docs/model.md#measurements), shared by the scalar
 // loop (simulate_droplet) and the batch kernel's driver so that both fill DropletResult with
 // the same fields, the same arithmetic and the same text. The batch kernel repeats the
 // per-step arithmetic of these functions lane by lane (core/batch_kernel.inl); a change here

@@ -1,4 +1,4 @@
-# What a search maximizes (DESIGN §4): the Objective interface, the single / robust droplet
+# What a search maximizes (docs/model.md#objectives-and-search): the Objective interface, the single / robust droplet
 # tortuosity objectives and the held-out robustness report.
 add_library(droptort_objectives STATIC
   robustness.cpp search_space.cpp subspace_objective.cpp tortuosity_objective.cpp

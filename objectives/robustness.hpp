@@ -1,5 +1,5 @@
 #pragma once
-// Held-out robustness of a layout (DESIGN §4): T over N fresh starts x0 + ε u (offsets never
+// Held-out robustness of a layout (docs/model.md#objectives-and-search): T over N fresh starts x0 + ε u (offsets never
 // seen by a search) at several ε, and over N starts spread across the whole top width (the
 // `inlet` level). This, not an objective's own value, judges a layout.
 #include <nlohmann/json.hpp>

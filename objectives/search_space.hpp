@@ -1,6 +1,6 @@
 #pragma once
 // The decision vector of a layout search: grain centres (x0, y0, x1, y1, ...) of a fixed set
-// of grains with fixed radii (DESIGN §4). x is periodic (wrapped), y bounded to [0, H].
+// of grains with fixed radii (docs/model.md#objectives-and-search). x is periodic (wrapped), y bounded to [0, H].
 #include <span>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Droplet tortuosity of a grain layout (DESIGN §4): the paper's `single` objective (T of one
+// Droplet tortuosity of a grain layout (docs/model.md#objectives-and-search): the paper's `single` objective (T of one
 // droplet started at the middle top) and the default `robust` one (mean T over K starts
 // x0 + ε u_k, offsets u_k drawn once per search: common random numbers), optionally with M
 // more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which

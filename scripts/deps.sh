@@ -10,7 +10,8 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libtbb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libcairo2-dev librandom123-dev libpagmo-dev
   libopenmpi-dev openmpi-bin
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-scipy
+  python3-venv python3-pip
   "$@"
 )
 [ "${1:-}" = "--docs" ] && packages=("${docs[@]}" "${@:2}")

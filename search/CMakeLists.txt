@@ -1,4 +1,4 @@
-# Pluggable optimizers and the one evaluator they share (DESIGN §4).
+# Pluggable optimizers and the one evaluator they share (docs/model.md#objectives-and-search).
 # Debian ships the C++ build of NLopt (libnlopt_cxx, target NLopt::nlopt_cxx) beside the C one.
 find_package(NLopt CONFIG REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
 # pagmo2 (libpagmo-dev): population-based optimizers; its headers pull in Boost.

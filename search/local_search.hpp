@@ -1,5 +1,5 @@
 #pragma once
-// The paper's local search (Section 4, DESIGN §4): perturb all grains by a small random step;
+// The paper's local search (Section 4, docs/model.md#objectives-and-search): perturb all grains by a small random step;
 // every period-th iteration instead move one grain the droplet touched in the current best
 // layout; accept only an increase. With a batch of K candidates per iteration (evaluated in
 // parallel) the best improving one is accepted; K = 1 is exactly the paper's algorithm.

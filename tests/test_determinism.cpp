@@ -61,7 +61,7 @@ TEST(Determinism, BatchResultsAreInStartOrderAndEqualSingleRuns) {
 }
 
 TEST(Determinism, ChaosIsRealButBounded) {
-    // A 1e-12 shift of the start changes the path after contact (DESIGN §3), which is why
+    // A 1e-12 shift of the start changes the path after contact (docs/model.md#measurements), which is why
     // runs are compared by bits for identical input and by statistics otherwise.
     const Medium m = test::random_medium(0.6, 3);
     const GrainGrid grid = build_grain_grid(m);

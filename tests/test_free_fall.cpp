@@ -1,4 +1,4 @@
-// Free fall without grains: the checks that need no medium (DESIGN §3 "compare by free fall").
+// Free fall without grains: the checks that need no medium (docs/model.md#determinism).
 #include <gtest/gtest.h>
 
 #include <algorithm>

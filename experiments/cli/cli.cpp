@@ -1,4 +1,4 @@
-// droptort: the command line (DESIGN §5). Exit codes: 0 success, 1 runtime failure,
+// droptort: the command line (docs/formats.md). Exit codes: 0 success, 1 runtime failure,
 // 2 bad usage or input (one line naming the problem).
 #include "experiments/cli/cli.hpp"
 

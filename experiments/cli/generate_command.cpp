@@ -1,4 +1,4 @@
-// droptort generate: a random medium to a droptort.medium/1 file (DESIGN §5).
+// droptort generate: a random medium to a droptort.medium/1 file (docs/formats.md).
 #include <cstdio>
 
 #include "core/json_io.hpp"

@@ -1,4 +1,4 @@
-// droptort: the command line (DESIGN §5); the commands themselves are in experiments/cli/cli.cpp.
+// droptort: the command line (docs/formats.md); the commands themselves are in experiments/cli/cli.cpp.
 #include <string>
 #include <vector>
 

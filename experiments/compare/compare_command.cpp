@@ -1,5 +1,5 @@
 // droptort compare: a grid of optimizers x objectives x media instances x seeds under one
-// evaluation budget (DESIGN §4, §5). Writes DIR/config.json, checkpoint.jsonl (one line per
+// evaluation budget (docs/model.md#held-out-robustness, docs/formats.md#compare-outputs). Writes DIR/config.json, checkpoint.jsonl (one line per
 // finished run: rerunning the same command continues), traces.csv, runs.csv, curves.csv,
 // ecdf.csv, summary.json, summary.md and instances/instance-<i>.json.
 #include <tbb/parallel_for.h>

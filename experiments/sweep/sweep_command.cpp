@@ -1,4 +1,4 @@
-// droptort sweep: the paper's T(phi) protocol and figures from one config (DESIGN §3, §6).
+// droptort sweep: the paper's T(phi) protocol and figures from one config (docs/model.md#measurements, #numbers-to-compare-against).
 // Writes DIR/summary.json, fig4/{droplets,media}.csv, fig7/averages.csv, fig3/occupancy.png,
 // fig5/area.csv and sensitivity/paired.csv, and with paired variants variants/{table,media,
 // richardson}.csv; resumes from DIR/checkpoint.jsonl.

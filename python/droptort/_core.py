@@ -1,9 +1,9 @@
-"""The compiled library, droptort._droptort, with a clear message when it is missing."""
+"""The compiled library, droptort._droptort, with a clear message when it is missing. Every
+binding is reached through this module (droptort._core.simulate, ...)."""
 import os as _os
 
 try:
-    from ._droptort import *  # noqa: F401,F403  (every binding)
-    from ._droptort import InputError  # noqa: F401
+    from . import _droptort as _lib
 except ImportError as _e:  # the package's Python files without the module built beside them
     _here = _os.path.dirname(_os.path.abspath(__file__))
     raise ImportError(
@@ -11,3 +11,7 @@ except ImportError as _e:  # the package's Python files without the module built
         "(pip install --no-build-isolation . from the repository, see docs/installation.md) or build it "
         "(bash scripts/build.sh release) and put build/release/python first on PYTHONPATH"
         f" ({_e})") from None
+
+
+def __getattr__(name):
+    return getattr(_lib, name)

@@ -40,7 +40,7 @@ class SimResult:
         return self.status_code == 0
 
     def mean_tortuosity(self) -> float:
-        """Mean T of the droplets that exited (stuck and failed ones excluded, DESIGN §3)."""
+        """Mean T of the droplets that exited (stuck and failed ones excluded, docs/model.md#measurements)."""
         return float(self.tortuosity[self.exited].mean()) if self.exited.any() else math.nan
 
 

@@ -165,3 +165,11 @@ def test_optimizer_settings_tables(droptort):
     table = {s["name"]: s for s in droptort.optimizer_settings("path-guided")}
     assert table["ahead"]["default"] == 0.5 and table["batch"]["range"] == "an integer in [1, 4096]"
     assert table["step"]["doc"]
+
+
+def test_the_source_trees_package_without_its_module_says_how_to_build_it():
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    p = subprocess.run([sys.executable, "-c", "import droptort"], cwd=os.path.join(ROOT, "python"), env=env,
+                       capture_output=True, text=True)
+    assert p.returncode != 0
+    assert "is not in" in p.stderr and "pip install --no-build-isolation ." in p.stderr, p.stderr
