@@ -122,7 +122,8 @@ void render_png(const std::string& path, const Medium& m, const std::vector<Drop
         draw_path(d.path);
         if (!d.ring_x.empty() && (!has_thick || single)) {  // beside a thick droplet only its ring
             const double shift = wrap(d.path.back().x) - d.path.back().x;
-            cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+            // Black: red is the colour of a stuck droplet's path.
+            cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
             cairo_set_line_width(cr, 1.5 * px);
             for (std::size_t i = 0; i < d.ring_x.size(); ++i) {
                 if (i == 0) cairo_move_to(cr, d.ring_x[i] + shift, d.ring_y[i]);

@@ -1,7 +1,7 @@
 """Pictures of media and droplet paths with matplotlib, in the style of the CLI's PNGs
 (experiments/output/render.cpp): grains grey, the grains a droplet touched darker, periodic images cut
 at the box's sides, centre-of-mass paths wrapped into the box (blue: exited, red: stuck or
-failed), the final ring red."""
+failed), the final ring black, the starts green."""
 from __future__ import annotations
 
 from typing import Optional
@@ -61,7 +61,7 @@ def draw(medium: Medium, result: Optional[SimResult] = None, *, ax=None, title: 
             if rings and result.rings is not None and len(result.rings[k]):
                 ring = result.rings[k]
                 rx = ring[:, 0] - (W * np.floor(path[-1, 1] / W) if medium.periodic_x else 0.0)
-                ax.fill(rx, ring[:, 1], facecolor="none", edgecolor=(0.85, 0.1, 0.1), linewidth=1.0, zorder=3)
+                ax.fill(rx, ring[:, 1], facecolor="none", edgecolor=(0.1, 0.1, 0.1), linewidth=1.0, zorder=3)
     ax.set_xlim(0, W)
     ax.set_ylim(-0.1 * H, 1.15 * H)
     ax.set_aspect("equal")
