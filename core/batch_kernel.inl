@@ -15,14 +15,32 @@
 //   reassociation (no -ffast-math; a loop over lanes never reduces across lanes);
 // - only correctly rounded IEEE operations (+ - * / sqrt, floor, compares), whose vector and
 //   scalar forms give the same bits;
-// - a scalar branch becomes "compute both, select": `over ? ax1 : ax` keeps the old value
+// - a scalar branch becomes "compute both, select": `pick(over, ax1, ax)` keeps the old value
 //   bit for bit where the scalar code skipped the update (adding zero instead would turn
-//   -0.0 into +0.0 and is not the same for NaN);
+//   -0.0 into +0.0 and is not the same for NaN). pick (below) selects by bit masks rather
+//   than with ?: so that no instruction set turns a select into a masked store or a branch;
 // - collisions per point and lane in candidate order, by a scalar copy of resolve_point.
 // Conditions combine with & and | rather than && and ||: the same truth values without the
 // short-circuit branches that would keep GCC from vectorizing a loop.
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
 // zero, a division by zero) are never selected.
+
+// pick(c, a, b) is c ? a : b, by bits: a mask from the condition, then and / and-not / or on
+// the bit patterns. The result is one of the two inputs unchanged, exactly as the ternary, but
+// the lane loop has no ?: on a stored value: GCC lowers `p[l] = c ? v : p[l]` to a branch,
+// sinks v's computation into it, and then if-converts the store into a masked store
+// (vmaskmovpd with AVX2, which AMD cores run slowly and never forward to a later load) or, with
+// SSE2, which has no masked store, leaves the loop scalar. A bit select has no branch to sink
+// into, so every instruction set gets plain loads, blends (SSE2: and / andn / or) and stores.
+// The mask comes from a double ?: of two constants (all ones, a NaN pattern that no arithmetic
+// ever sees, or +0.0), which SSE2 can vectorize; a bool converted to a 64-bit integer it cannot.
+inline double pick(bool c, double a, double b) {
+    const std::uint64_t m =
+        __builtin_bit_cast(std::uint64_t, c ? __builtin_bit_cast(double, ~std::uint64_t{0}) : 0.0);
+    const std::uint64_t ua = __builtin_bit_cast(std::uint64_t, a);
+    const std::uint64_t ub = __builtin_bit_cast(std::uint64_t, b);
+    return __builtin_bit_cast(double, (ua & m) | (ub & ~m));
+}
 
 // GrainGrid::begin's cell coordinate: static_cast<int>(q) clamped to [0, n). The scalar code
 // converts out-of-range values too (x86 gives INT_MIN, clamped to 0); here the conversion only
@@ -81,16 +99,17 @@ void constraints(const BatchConstants& c, const BatchLanes& b) {
                 const double s = 0.5 - half_lmax[l] / std::sqrt(len2);
                 const double cx = s * rx, cy = s * ry;
                 const double ax1 = ax + cx, ay1 = ay + cy, bx1 = bx - cx, by1 = by - cy;
-                const double vxi1 = vxi[l] + cx * inv_dt, vyi1 = vyi[l] + cy * inv_dt;
-                const double vxj1 = vxj[l] - cx * inv_dt, vyj1 = vyj[l] - cy * inv_dt;
-                xi[l] = over ? ax1 : ax;
-                yi[l] = over ? ay1 : ay;
-                xj[l] = over ? bx1 : bx;
-                yj[l] = over ? by1 : by;
-                vxi[l] = over ? vxi1 : vxi[l];
-                vyi[l] = over ? vyi1 : vyi[l];
-                vxj[l] = over ? vxj1 : vxj[l];
-                vyj[l] = over ? vyj1 : vyj[l];
+                const double vxi0 = vxi[l], vyi0 = vyi[l], vxj0 = vxj[l], vyj0 = vyj[l];
+                const double vxi1 = vxi0 + cx * inv_dt, vyi1 = vyi0 + cy * inv_dt;
+                const double vxj1 = vxj0 - cx * inv_dt, vyj1 = vyj0 - cy * inv_dt;
+                xi[l] = pick(over, ax1, ax);
+                yi[l] = pick(over, ay1, ay);
+                xj[l] = pick(over, bx1, bx);
+                yj[l] = pick(over, by1, by);
+                vxi[l] = pick(over, vxi1, vxi0);
+                vyi[l] = pick(over, vyi1, vyi0);
+                vxj[l] = pick(over, vxj1, vxj0);
+                vyj[l] = pick(over, vyj1, vyj0);
             }
         }
     }
@@ -246,14 +265,14 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
         if (!periodic) {
 #pragma omp simd
             for (int l = 0; l < L; ++l) {
-                const double xl = x[l];
+                const double xl = x[l], p0 = px[l];
                 const bool left = xl < 0.0, right = (xl > W) & !left;
-                const double pl = px[l] + k_pen * -xl, pr = px[l] - k_pen * (xl - W);
-                px[l] = left ? pl : (right ? pr : px[l]);
-                x[l] = left ? 0.0 : (right ? W : xl);
+                const double pl = p0 + k_pen * -xl, pr = p0 - k_pen * (xl - W);
+                px[l] = pick(left, pl, pick(right, pr, p0));
+                x[l] = pick(left, 0.0, pick(right, W, xl));
                 const double v = vx[l];
                 const bool flip = (left & (v < 0.0)) | (right & (v > 0.0));
-                vx[l] = flip ? -v : v;
+                vx[l] = pick(flip, -v, v);
             }
         }
     }
@@ -303,12 +322,13 @@ void forces(const BatchConstants& c, const BatchLanes& b) {
             const double ux = rx / len, uy = ry / len;
             const double vrel = (vxi[l] - vxj[l]) * ux + (vyi[l] - vyj[l]) * uy;
             const double f = -ks * (len - d0[l]) - kd * vrel;
-            const double fxi1 = fxi[l] + f * ux, fyi1 = fyi[l] + f * uy;
-            fxi[l] = ok ? fxi1 : fxi[l];
-            fyi[l] = ok ? fyi1 : fyi[l];
-            const double fxj1 = fxj[l] - f * ux, fyj1 = fyj[l] - f * uy;
-            fxj[l] = ok ? fxj1 : fxj[l];
-            fyj[l] = ok ? fyj1 : fyj[l];
+            const double fxi0 = fxi[l], fyi0 = fyi[l], fxj0 = fxj[l], fyj0 = fyj[l];
+            const double fxi1 = fxi0 + f * ux, fyi1 = fyi0 + f * uy;
+            fxi[l] = pick(ok, fxi1, fxi0);
+            fyi[l] = pick(ok, fyi1, fyi0);
+            const double fxj1 = fxj0 - f * ux, fyj1 = fyj0 - f * uy;
+            fxj[l] = pick(ok, fxj1, fxj0);
+            fyj[l] = pick(ok, fyj1, fyj0);
         }
     }
 #pragma omp simd
