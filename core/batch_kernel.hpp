@@ -47,16 +47,19 @@ struct BatchConstants {
     const double* er2 = nullptr;
     const int* eg = nullptr;
 
-    // Contact prefilter (grid mode only; see collisions() in core/batch_kernel.inl): a grid of
-    // fnx x fny cells over [0, fnx/f_inv_w) x [y_lo, ...), each listing (centre, radius
-    // squared) of every grain image whose disc, widened by a margin far above rounding, reaches
-    // the cell. fnx = 0 only for an empty grid (nx = 0).
-    int fnx = 0, fny = 0;
-    double f_inv_w = 0.0, f_inv_h = 0.0;
-    const std::int64_t* f_list = nullptr;  // per cell: first entry | count << 32 (one load)
-    const double* f_x = nullptr;
-    const double* f_y = nullptr;
-    const double* f_r2 = nullptr;
+    // Contact prefilter (see rebuild_list() and collisions() in core/batch_kernel.inl): per
+    // lane, the broadphase entries near the droplet, found among every entry (GrainGrid::all)
+    // sorted by y: centre, radius squared (the same doubles as the grid's entries) and reach
+    // r + 2 nb_eps (which entries go in a list; nb_eps is far above the rounding of a point's
+    // frame coordinate). nb_margin: how far a point may move before its lane's list is
+    // rebuilt; nb_bound: lanes with a coordinate beyond it resolve every point exactly.
+    int n_grains = 0;
+    const double* g_x = nullptr;
+    const double* g_y = nullptr;  // ascending
+    const double* g_reach = nullptr;
+    const double* g_r2 = nullptr;
+    double g_reach_max = 0.0;
+    double nb_margin = 0.0, nb_bound = 0.0, nb_eps = 0.0;
 };
 
 // The state of a block of 'lanes' droplets. Point arrays are indexed [point * lanes + lane]
@@ -78,8 +81,19 @@ struct BatchLanes {
     int* iscratch;    // kBatchScratchInts * lanes ints for the kernel
 };
 
-inline constexpr int kBatchScratchDoubles = 8;
-inline constexpr int kBatchScratchInts = 4;
+// Scratch layout. Doubles, in rows of 'lanes': 0-7 the kernel's temporaries, then per lane
+// its prefilter box (x0, x1, y0, y1) and list: entry k's x, y and r2 in rows
+// kScratchList + k, + kNeighbourCap + k, + 2 kNeighbourCap + k. Ints, in rows of 'lanes': 0-3
+// temporaries, then per lane its list length and per block of 8 lanes the longest of theirs.
+// The driver empties every list (init_neighbour_lists in core/batch_simulation.cpp) before a
+// block's first step.
+inline constexpr int kNeighbourCap = 32;
+inline constexpr int kScratchBox = 8;
+inline constexpr int kScratchList = 12;
+inline constexpr int kBatchScratchDoubles = kScratchList + 3 * kNeighbourCap;
+inline constexpr int kScratchCount = 4;
+inline constexpr int kScratchGroupK = 5;
+inline constexpr int kBatchScratchInts = 6;
 
 // Advances every lane by whole steps until at least one live lane's droplet stops (its code
 // in stop[lane]), or by one step with single_step; returns the number of steps taken. Needs at least one live lane.

@@ -19,7 +19,11 @@
 //   bit for bit where the scalar code skipped the update (adding zero instead would turn
 //   -0.0 into +0.0 and is not the same for NaN). pick (below) selects by bit masks rather
 //   than with ?: so that no instruction set turns a select into a masked store or a branch;
-// - collisions per point and lane in candidate order, by a scalar copy of resolve_point.
+// - collisions per point and lane in candidate order, by a scalar copy of resolve_point,
+//   for the points a prefilter flags; the prefilter flags every point resolve_point would
+//   move (it runs resolve_point's own test, on the same doubles, against a per-lane list of
+//   the grain images near the droplet that provably holds every image the point can be in;
+//   see rebuild_list), and a flagged point in no grain resolves nothing;
 // Conditions combine with & and | rather than && and ||: the same truth values without the
 // short-circuit branches that would keep GCC from vectorizing a loop.
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
@@ -40,15 +44,6 @@ inline double pick(bool c, double a, double b) {
     const std::uint64_t ua = __builtin_bit_cast(std::uint64_t, a);
     const std::uint64_t ub = __builtin_bit_cast(std::uint64_t, b);
     return __builtin_bit_cast(double, (ua & m) | (ub & ~m));
-}
-
-// GrainGrid::begin's cell coordinate: static_cast<int>(q) clamped to [0, n). The scalar code
-// converts out-of-range values too (x86 gives INT_MIN, clamped to 0); here the conversion only
-// sees values it can represent, with the same result: q outside [0, 2^31) or NaN gives cell 0.
-inline int cell_coordinate(double q, int n) {
-    const double qc = ((q >= 0.0) & (q < 2147483648.0)) ? q : 0.0;
-    const int c = static_cast<int>(qc);
-    return c >= n ? n - 1 : c;
 }
 
 // Half kick + drift (integrator.cpp): element-wise, so one loop over every point and lane.
@@ -115,6 +110,118 @@ void constraints(const BatchConstants& c, const BatchLanes& b) {
     }
 }
 
+// The contact prefilter's per-lane lists. Lane l's list holds every grain image of the
+// broadphase (GrainGrid::all: the grains, and when periodic their images at -W and +W, in
+// the frame x in [0, W)) whose disc, widened by 2 nb_eps, reaches the lane's region: its box
+// [x0, x1] x [y0, y1] in the droplet's own (unwrapped) x, taken into the [0, W) frame. The
+// prefilter tests a point exactly as resolve_point does (xw - e.x, y - e.y, d2 < e.r2, with
+// the same doubles), so it flags a point in the box exactly when an entry of the list
+// contains it; and every entry of its GrainGrid list that contains it is in the lane's list:
+// the point's xw differs from its x by a whole multiple of W up to a rounding below 1e-12 of
+// the box sizes (for coordinates within nb_bound), and nb_eps is far above that.
+//
+// Rebuilds lane l's list around its points, the box their bounding box widened by nb_margin
+// (a narrower one, down to none, when more than kNeighbourCap images reach it). A point that
+// is not finite is never inside a grain (every comparison with NaN or an infinite distance
+// fails), so it needs no box. Lanes whose box cannot hold a list (every point not finite, or a
+// coordinate beyond nb_bound) get an empty box: each of their points is resolved exactly. Lanes
+// that even with no margin see more than kNeighbourCap images get a box and a list of one
+// entry that flags every point in it. Slots past a lane's length hold an entry nothing is
+// inside (r2 = -1), so a block of 8 lanes can test up to its longest list.
+template <int L>
+void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
+    constexpr int cap = kNeighbourCap;
+    double* __restrict box = b.scratch + kScratchBox * L;
+    double* __restrict lx = b.scratch + kScratchList * L;
+    double* __restrict ly = lx + cap * L;
+    double* __restrict lr2 = ly + cap * L;
+    int* __restrict count = b.iscratch + kScratchCount * L;
+    double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+    for (int i = 0; i < c.np; ++i) {
+        const double x = b.x[i * L + l], y = b.y[i * L + l];
+        if (!(std::isfinite(x) && std::isfinite(y))) continue;
+        x_lo = x < x_lo ? x : x_lo;
+        x_hi = x > x_hi ? x : x_hi;
+        y_lo = y < y_lo ? y : y_lo;
+        y_hi = y > y_hi ? y : y_hi;
+    }
+    const double bound = c.nb_bound, eps = c.nb_eps, W = c.W;
+    const bool boxed = x_lo <= x_hi && std::fabs(x_lo) <= bound && std::fabs(x_hi) <= bound &&
+                       std::fabs(y_lo) <= bound && std::fabs(y_hi) <= bound;
+    double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY;
+    int m = 0;
+    if (boxed) {
+        // Fills the slots for the box [X0, X1] x [Y0, Y1]; false when they overflow.
+        auto collect = [&]() {
+            m = 0;
+            // The box in the frame: [a0, a1] and its copies one W to either side (periodic),
+            // or all of x when it is a period wide.
+            double a0 = X0, a1 = X1;
+            bool all_x = false;
+            if (c.periodic) {
+                a0 = X0 - W * std::floor(X0 * c.inv_w);
+                a1 = a0 + (X1 - X0);
+                all_x = !(X1 - X0 < W);
+            }
+            const double y_min = Y0 - c.g_reach_max - eps, y_max = Y1 + c.g_reach_max + eps;
+            int j = 0, hi = c.n_grains;  // first entry with g_y >= y_min
+            while (j < hi) {
+                const int mid = j + (hi - j) / 2;
+                if (c.g_y[mid] < y_min) j = mid + 1;
+                else hi = mid;
+            }
+            for (; j < c.n_grains && c.g_y[j] <= y_max; ++j) {
+                const double gx = c.g_x[j], gy = c.g_y[j], rr = c.g_reach[j];
+                const double qy = (gy < Y0 ? Y0 : gy > Y1 ? Y1 : gy) - gy;
+                if (qy * qy > rr * rr) continue;
+                bool near = all_x;
+                for (int s = c.periodic ? -1 : 0; s <= (c.periodic ? 1 : 0) && !near; ++s) {
+                    const double b0 = a0 + s * W, b1 = a1 + s * W;
+                    const double qx = (gx < b0 ? b0 : gx > b1 ? b1 : gx) - gx;
+                    near = qx * qx + qy * qy <= rr * rr;
+                }
+                if (!near) continue;
+                if (m == cap) return false;
+                lx[m * L + l] = gx;
+                ly[m * L + l] = gy;
+                lr2[m * L + l] = c.g_r2[j];
+                ++m;
+            }
+            return true;
+        };
+        bool filled = false;
+        for (double margin = c.nb_margin;; margin *= 0.25) {
+            if (margin < 1e-3 * c.nb_margin) margin = 0.0;
+            X0 = x_lo - margin;
+            X1 = x_hi + margin;
+            Y0 = y_lo - margin;
+            Y1 = y_hi + margin;
+            filled = collect();
+            if (filled || margin == 0.0) break;
+        }
+        if (!filled) {  // too many images: every point in the box is resolved exactly
+            X0 = x_lo - c.nb_margin;
+            X1 = x_hi + c.nb_margin;
+            Y0 = y_lo - c.nb_margin;
+            Y1 = y_hi + c.nb_margin;
+            lx[l] = 0.0;
+            ly[l] = 0.0;
+            lr2[l] = INFINITY;  // a point in the box is at a finite distance
+            m = 1;
+        }
+    }
+    for (int k = m; k < count[l]; ++k) {
+        lx[k * L + l] = 0.0;
+        ly[k * L + l] = 0.0;
+        lr2[k * L + l] = -1.0;
+    }
+    count[l] = m;
+    box[l] = X0;
+    box[L + l] = X1;
+    box[2 * L + l] = Y0;
+    box[3 * L + l] = Y1;
+}
+
 // resolve_point (collisions.cpp) for one lane's point, scalar: the candidates [e, end) in
 // list order, each tested at the position the previous ones left. The point's state is
 // copied in and out so the touched store (a byte, which may alias anything) does not force it
@@ -157,40 +264,43 @@ inline void resolve_lane(const double* __restrict ex, const double* __restrict e
 // Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
 // (nothing moves it between tests), so it needs no further work; only the lanes whose point
 // starts inside some grain resolve their GrainGrid candidates in list order, scalar, exactly
-// as resolve_point. Which lanes those are is decided for all lanes at once. In grid mode the
-// test runs against the prefilter's fine cell (a few entries, often none) instead of the
-// GrainGrid list: any entry the point is inside reaches the point's fine cell, so the fine list
-// contains it, and a lane the prefilter flags without a real contact just resolves nothing.
-// Contacts are a minority of point-steps, and a contact touches few lanes at a time.
+// as resolve_point. Which lanes those are is decided for all lanes at once, by the prefilter:
+// a point outside its lane's box, or inside an entry of its lane's list, is flagged; every
+// point resolve_point would move is (see rebuild_list), and a flagged point that is in no
+// grain just resolves nothing. The lists are plain rows of [entry * L + lane],
+// so the tests are vector loads and arithmetic, without gathers. A lane with a point outside
+// its box gets a new list after the phase, from the points where they are then.
 template <int L>
 void collisions(const BatchConstants& c, const BatchLanes& b) {
+    constexpr int G = 8;  // lanes per block sharing one list length
     const int n = c.np;
     const bool periodic = c.periodic, use_grid = c.use_grid;
     const double W = c.W, inv_w = c.inv_w, k_pen = c.k_pen;
     const double y_lo = c.y_lo, y_hi = c.y_hi;
     const int n_entries = c.n_entries;
-    const int fnx = c.fnx, fny = c.fny;
-    const double f_inv_w = c.f_inv_w, f_inv_h = c.f_inv_h;
-    const double fnx_d = fnx, fny_d = fny;
-    const std::int64_t* __restrict f_list = c.f_list;
     const int gnx = c.nx, gny = c.ny;
     const double inv_cell_w = c.inv_cell_w, inv_cell_h = c.inv_cell_h;
-    const double* __restrict f_x = c.f_x;
-    const double* __restrict f_y = c.f_y;
-    const double* __restrict f_r2 = c.f_r2;
     const double* __restrict ex = c.ex;
     const double* __restrict ey = c.ey;
     const double* __restrict er = c.er;
     const double* __restrict er2 = c.er2;
     const int* __restrict eg = c.eg;
     const int* __restrict cell_start = c.cell_start;
+    const double* __restrict bx0 = b.scratch + kScratchBox * L;
+    const double* __restrict bx1 = bx0 + L;
+    const double* __restrict by0 = bx0 + 2 * L;
+    const double* __restrict by1 = bx0 + 3 * L;
+    const double* __restrict lx = b.scratch + kScratchList * L;
+    const double* __restrict ly = lx + kNeighbourCap * L;
+    const double* __restrict lr2 = ly + kNeighbourCap * L;
     double* __restrict xw = b.scratch;  // x in the [0, W) frame
-    int* __restrict first = b.iscratch;
-    int* __restrict count = b.iscratch + L;
-    int* __restrict inside = b.iscratch + 2 * L;
-    int* __restrict coarse = b.iscratch + 3 * L;  // GrainGrid cell
+    double* __restrict flag = b.scratch + 6 * L;
+    double* __restrict out = b.scratch + 7 * L;
+    int* __restrict group_k = b.iscratch + kScratchGroupK * L;
+    const int* __restrict count = b.iscratch + kScratchCount * L;
     std::uint8_t* __restrict touched = b.touched;
     const int* __restrict touched_row = b.touched_row;
+    std::uint32_t rebuild = 0;  // one bit per lane, L <= 32
     for (int i = 0; i < n; ++i) {
         double* __restrict x = b.x + i * L;
         double* __restrict y = b.y + i * L;
@@ -200,60 +310,54 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
         double* __restrict py = b.py + i * L;
 #pragma omp simd
         for (int l = 0; l < L; ++l) {
-            xw[l] = periodic ? x[l] - W * std::floor(x[l] * inv_w) : x[l];
+            const double xl = x[l], yl = y[l];
+            xw[l] = periodic ? xl - W * std::floor(xl * inv_w) : xl;
+            const bool in_box = (xl >= bx0[l]) & (xl <= bx1[l]) & (yl >= by0[l]) & (yl <= by1[l]);
+            flag[l] = in_box ? 0.0 : 1.0;
+            out[l] = in_box ? 0.0 : 1.0;
             px[l] = 0.0;
             py[l] = 0.0;
-            inside[l] = 0;
         }
-        int kmax = 0;
-        if (!use_grid) {
-            kmax = n_entries;
-            for (int k = 0; k < kmax; ++k) {
-                const double exk = ex[k], eyk = ey[k], er2k = er2[k];  // every lane tests entry k
+        for (int g = 0; g < L / G; ++g) {
+            const int kg = group_k[g];
+            const double* __restrict xg = xw + g * G;
+            const double* __restrict yg = y + g * G;
+            double* __restrict fg = flag + g * G;
+            for (int k = 0; k < kg; ++k) {
+                const double* __restrict qx = lx + k * L + g * G;
+                const double* __restrict qy = ly + k * L + g * G;
+                const double* __restrict qr2 = lr2 + k * L + g * G;
 #pragma omp simd
-                for (int l = 0; l < L; ++l) {
-                    const double dx = xw[l] - exk, dy = y[l] - eyk;
-                    inside[l] |= (dx * dx + dy * dy < er2k) ? 1 : 0;
-                }
-            }
-        } else if (fnx > 0) {
-#pragma omp simd reduction(max : kmax)
-            for (int l = 0; l < L; ++l) {
-                const bool band = (y[l] >= y_lo) & (y[l] < y_hi);  // else GrainGrid::begin is empty
-                const double qx = xw[l] * f_inv_w, qy = (y[l] - y_lo) * f_inv_h;
-                const bool covered = (qx >= 0.0) & (qx < fnx_d) & (qy >= 0.0) & (qy < fny_d);
-                const int cell = cell_coordinate(qy, fny) * fnx + cell_coordinate(qx, fnx);
-                const std::int64_t list = f_list[cell];
-                const int k = (band & covered) ? static_cast<int>(list >> 32) : 0;
-                first[l] = static_cast<int>(list & 0xffffffff);
-                count[l] = k;
-                coarse[l] = cell_coordinate((y[l] - y_lo) * inv_cell_h, gny) * gnx +
-                            cell_coordinate(xw[l] * inv_cell_w, gnx);
-                inside[l] = (band & !covered) ? 1 : 0;  // outside the prefilter: resolve exactly
-                kmax = k > kmax ? k : kmax;
-            }
-            for (int k = 0; k < kmax; ++k) {
-#pragma omp simd
-                for (int l = 0; l < L; ++l) {
-                    const bool valid = k < count[l];
-                    const int e = valid ? first[l] + k : 0;
-                    const double dx = xw[l] - f_x[e], dy = y[l] - f_y[e];
-                    inside[l] |= (valid & (dx * dx + dy * dy < f_r2[e])) ? 1 : 0;
+                for (int l = 0; l < G; ++l) {
+                    const double dx = xg[l] - qx[l], dy = yg[l] - qy[l];
+                    fg[l] = pick(dx * dx + dy * dy < qr2[l], 1.0, fg[l]);
                 }
             }
         }
-        std::uint32_t lanes_inside = 0;  // one bit per lane, L <= 32
-        for (int l = 0; l < L; ++l) lanes_inside |= static_cast<std::uint32_t>(inside[l]) << l;
-        while (lanes_inside) {
-            const int l = __builtin_ctz(lanes_inside);
-            lanes_inside &= lanes_inside - 1;
+        std::uint32_t hit = 0;
+        for (int l = 0; l < L; ++l) {
+            hit |= (flag[l] != 0.0 ? 1u : 0u) << l;
+            rebuild |= (out[l] != 0.0 ? 1u : 0u) << l;
+        }
+        while (hit) {
+            const int l = __builtin_ctz(hit);
+            hit &= hit - 1;
+            const double xl = x[l], yl = y[l], xwl = xw[l];
             int e = 0, end = n_entries;  // brute force: every entry
             if (use_grid) {
-                // GrainGrid::begin of a point in the band
-                e = cell_start[coarse[l]];
-                end = cell_start[coarse[l] + 1];
+                // GrainGrid::begin, the same expressions
+                e = end = 0;
+                if ((yl >= y_lo && yl < y_hi) && gnx != 0) {
+                    const double fx = xwl * inv_cell_w, fy = (yl - y_lo) * inv_cell_h;
+                    const int cx = fx > 0.0 ? (fx < gnx ? static_cast<int>(fx) : gnx - 1) : 0;
+                    const int cy = fy > 0.0 ? (fy < gny ? static_cast<int>(fy) : gny - 1) : 0;
+                    const int cell = cy * gnx + cx;
+                    e = cell_start[cell];
+                    end = cell_start[cell + 1];
+                }
             }
-            LanePoint q{x[l], y[l], xw[l], vx[l], vy[l], px[l], py[l]};
+            if (e == end) continue;
+            LanePoint q{xl, yl, xwl, vx[l], vy[l], 0.0, 0.0};
             resolve_lane(ex, ey, er, er2, eg, e, end, k_pen, q, touched + touched_row[l]);
             x[l] = q.x;
             y[l] = q.y;
@@ -274,6 +378,21 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
                 const bool flip = (left & (v < 0.0)) | (right & (v > 0.0));
                 vx[l] = pick(flip, -v, v);
             }
+        }
+    }
+    if (rebuild) {
+        std::uint32_t groups = 0;
+        while (rebuild) {
+            const int l = __builtin_ctz(rebuild);
+            rebuild &= rebuild - 1;
+            rebuild_list<L>(c, b, l);
+            groups |= 1u << (l / G);
+        }
+        for (int g = 0; g < L / G; ++g) {
+            if (!(groups >> g & 1u)) continue;
+            int k = 0;
+            for (int l = g * G; l < (g + 1) * G; ++l) k = count[l] > k ? count[l] : k;
+            group_k[g] = k;
         }
     }
 }

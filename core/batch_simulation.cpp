@@ -38,71 +38,45 @@ struct EntryArrays {
     }
 };
 
-// The kernel's contact prefilter (BatchConstants::fnx ...): a grid kPrefilterSplit times finer
-// than the GrainGrid in each direction over the same box. A fine cell lists every grain image
-// whose disc, widened by 'margin', reaches the cell; the margin (1e-9 of the box) is far above
-// the rounding of the point's cell coordinate and of the containment test (about 1e-16).
-// Split 2 runs as fast as 4 (A/B, 200 droplets: 16.4 vs 16.6 ns/point-step at 284 grains)
-// and costs a quarter of the memory and set-up per call (284 grains: 0.5 ms instead of 2.9).
-constexpr int kPrefilterSplit = 2;
+// The kernel's contact prefilter (BatchConstants::g_x ..., rebuild_list() in
+// core/batch_kernel.inl): the broadphase's grain images (GrainGrid::all, the same doubles)
+// sorted by y, so that a lane's list is built from the images in its box's band. nb_eps =
+// 1e-9 of the box sizes is far above the rounding of a point's frame coordinate (about 1e-12
+// of them for coordinates within nb_bound = 1e3 box sizes) and far below anything a grain or
+// a droplet does.
+struct PrefilterGrains {
+    std::vector<double> x, y, reach, r2;
+    double reach_max = 0.0, eps = 0.0, bound = 0.0;
 
-struct ContactPrefilter {
-    int nx = 0, ny = 0;
-    double inv_w = 0.0, inv_h = 0.0;
-    std::vector<std::int64_t> list;  // first | count << 32
-    std::vector<double> x, y, r2;
-
-    explicit ContactPrefilter(const GrainGrid& g) {
-        if (g.nx == 0) return;
-        nx = g.nx * kPrefilterSplit;
-        ny = g.ny * kPrefilterSplit;
-        const double cw = g.width / nx, ch = (g.y_hi - g.y_lo) / ny;
-        inv_w = 1.0 / cw;
-        inv_h = 1.0 / ch;
-        const double margin = 1e-9 * (g.width + (g.y_hi - g.y_lo));
-        // Two passes over the same cells: count per cell, then fill.
-        std::vector<int> count(static_cast<std::size_t>(nx) * ny, 0), fill;
-        auto for_each_cell = [&](auto&& visit) {
-            for (std::size_t k = 0; k < g.all.size(); ++k) {
-                const GridEntry& e = g.all[k];
-                const double r = e.r + margin;
-                const int x0 = std::max(0, static_cast<int>(std::floor((e.x - r) / cw)) - 1);
-                const int x1 = std::min(nx - 1, static_cast<int>(std::floor((e.x + r) / cw)) + 1);
-                const int y0 =
-                    std::max(0, static_cast<int>(std::floor((e.y - r - g.y_lo) / ch)) - 1);
-                const int y1 =
-                    std::min(ny - 1, static_cast<int>(std::floor((e.y + r - g.y_lo) / ch)) + 1);
-                for (int cy = y0; cy <= y1; ++cy) {
-                    for (int cx = x0; cx <= x1; ++cx) {
-                        const double lx = cx * cw, ly = g.y_lo + cy * ch;
-                        const double qx = std::clamp(e.x, lx, lx + cw) - e.x;
-                        const double qy = std::clamp(e.y, ly, ly + ch) - e.y;
-                        if (qx * qx + qy * qy <= r * r)
-                            visit(static_cast<std::size_t>(cy) * nx + cx, e);
-                    }
-                }
-            }
-        };
-        for_each_cell([&](std::size_t cell, const GridEntry&) { ++count[cell]; });
-        list.resize(count.size());
-        fill.resize(count.size());
-        std::int64_t first = 0;
-        for (std::size_t cell = 0; cell < count.size(); ++cell) {
-            list[cell] = first | static_cast<std::int64_t>(count[cell]) << 32;
-            fill[cell] = static_cast<int>(first);
-            first += count[cell];
+    PrefilterGrains(const Medium& m, const GrainGrid& grid) {
+        const double size = m.domain.width + m.domain.height + 2.0 * m.max_radius();
+        eps = 1e-9 * size;
+        bound = 1e3 * size;
+        std::vector<GridEntry> g = grid.all;
+        std::stable_sort(g.begin(), g.end(), [](const GridEntry& a, const GridEntry& b) { return a.y < b.y; });
+        for (const GridEntry& e : g) {
+            x.push_back(e.x);
+            y.push_back(e.y);
+            reach.push_back(e.r + 2.0 * eps);
+            r2.push_back(e.r2);
+            reach_max = std::max(reach_max, e.r + 2.0 * eps);
         }
-        x.resize(static_cast<std::size_t>(first));
-        y.resize(x.size());
-        r2.resize(x.size());
-        for_each_cell([&](std::size_t cell, const GridEntry& e) {
-            const auto k = static_cast<std::size_t>(fill[cell]++);
-            x[k] = e.x;
-            y[k] = e.y;
-            r2[k] = e.r2;
-        });
     }
 };
+
+// How far (in units of R0) a droplet's points may move before its lane's list is rebuilt.
+constexpr double kNeighbourMargin = 0.2;
+
+// Every lane's list empty and its box empty, so its first step rebuilds it.
+void init_neighbour_lists(BatchLanes& v) {
+    const int L = v.lanes;
+    for (int k = 0; k < 4 * L; ++k) v.scratch[kScratchBox * L + k] = k / L % 2 == 0 ? INFINITY : -INFINITY;
+    for (int k = 0; k < 3 * kNeighbourCap * L; ++k) {
+        const bool r2_row = k >= 2 * kNeighbourCap * L;
+        v.scratch[kScratchList * L + k] = r2_row ? -1.0 : 0.0;
+    }
+    for (int k = 0; k < 2 * L; ++k) v.iscratch[kScratchCount * L + k] = 0;
+}
 
 // The narrowest of 8, 16, 32 that holds n droplets, at most 'widest'.
 int lanes_for(std::size_t n, int widest) {
@@ -134,6 +108,7 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
     const std::size_t n = which.size(), stride = ctx.grains + 1;
     int L = lanes_for(n, widest);
     DropletBatch batch(p.np, L);
+    init_neighbour_lists(batch.lanes_view());
     // touched rows: one per lane of the first (widest) block, plus one for idle lanes
     const int idle_row = L;
     std::vector<std::uint8_t> touched((static_cast<std::size_t>(L) + 1) * stride, 0);
@@ -221,6 +196,7 @@ void run_block(const Context& ctx, std::span<const double> x0s, std::span<const 
             // Compact the live droplets into the narrowest block that holds them.
             const int narrow = lanes_for(static_cast<std::size_t>(live), L);
             DropletBatch nb(p.np, narrow);
+            init_neighbour_lists(nb.lanes_view());
             std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row);
             std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
             std::vector<std::vector<PathPoint>> npath(every > 0 ? static_cast<std::size_t>(narrow) : 0);
@@ -317,17 +293,16 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
     c.er = entries.r.data();
     c.er2 = entries.r2.data();
     c.eg = entries.grain.data();
-    const ContactPrefilter prefilter(grid);
-    if (c.use_grid) {
-        c.fnx = prefilter.nx;
-        c.fny = prefilter.ny;
-        c.f_inv_w = prefilter.inv_w;
-        c.f_inv_h = prefilter.inv_h;
-        c.f_list = prefilter.list.data();
-        c.f_x = prefilter.x.data();
-        c.f_y = prefilter.y.data();
-        c.f_r2 = prefilter.r2.data();
-    }
+    const PrefilterGrains pg(m, grid);
+    c.n_grains = static_cast<int>(pg.x.size());
+    c.g_x = pg.x.data();
+    c.g_y = pg.y.data();
+    c.g_reach = pg.reach.data();
+    c.g_r2 = pg.r2.data();
+    c.g_reach_max = pg.reach_max;
+    c.nb_eps = pg.eps;
+    c.nb_bound = pg.bound;
+    c.nb_margin = kNeighbourMargin * p.R0;
 
     std::vector<DropletResult> out(x0s.size());
     const std::size_t n = x0s.size();

@@ -138,6 +138,17 @@ std::vector<Scene> scenes() {
             {"np = 13, clamped pressure", test::random_medium(0.6, 2), p, spread(9, 0.1, 0.9), {}});
     }
     s.push_back({"no grains", Medium{}, SimParams{}, spread(9, 0.1, 0.9), {}});
+    {
+        // A lattice of tiny grains, 0.01 apart in a band: a droplet's box holds far more
+        // grain images than the kernel's per-lane prefilter list (kNeighbourCap), which then
+        // narrows its margin and, still too many, falls back to resolving every point. Sparse
+        // grains above the band exercise the ordinary lists in the same runs.
+        Medium m;
+        for (int i = 0; i < 100; ++i)
+            for (int j = 0; j < 5; ++j) m.grains.push_back({0.005 + 0.01 * i, 0.3 + 0.01 * j, 0.004});
+        for (int i = 0; i < 10; ++i) m.grains.push_back({0.05 + 0.1 * i, 0.7, 0.03});
+        s.push_back({"dense tiny grains", m, SimParams{}, spread(9, 0.02, 0.98), {}});
+    }
     return s;
 }
 
@@ -231,6 +242,12 @@ TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
         }
         if (sc.name == "np = 13, clamped pressure") {
             for (const DropletResult& d : r) EXPECT_GT(d.pressure_clamps, 0);
+        }
+        if (sc.name == "dense tiny grains") {
+            // a droplet (2 R0 across at least) meets more lattice grains than a list holds
+            const double side = 2.0 * sc.params.R0;
+            EXPECT_GT(side * side / (0.01 * 0.01), 32.0);
+            for (const DropletResult& d : r) EXPECT_GT(d.touched_grains.size(), 10u) << d.x0;
         }
     }
     for (const char* reason : {"", "non-finite", "blow-up:", "no", "time"})
