@@ -334,11 +334,13 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
                 }
             }
         }
-        std::uint32_t hit = 0;
+        std::uint32_t hit = 0, left = 0;
+#pragma omp simd reduction(| : hit, left)
         for (int l = 0; l < L; ++l) {
             hit |= (flag[l] != 0.0 ? 1u : 0u) << l;
-            rebuild |= (out[l] != 0.0 ? 1u : 0u) << l;
+            left |= (out[l] != 0.0 ? 1u : 0u) << l;
         }
+        rebuild |= left;
         while (hit) {
             const int l = __builtin_ctz(hit);
             hit &= hit - 1;

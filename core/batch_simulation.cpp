@@ -65,7 +65,7 @@ struct PrefilterGrains {
 };
 
 // How far (in units of R0) a droplet's points may move before its lane's list is rebuilt.
-constexpr double kNeighbourMargin = 0.2;
+constexpr double kNeighbourMargin = 0.4;
 
 // Every lane's list empty and its box empty, so its first step rebuilds it.
 void init_neighbour_lists(BatchLanes& v) {
