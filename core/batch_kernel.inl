@@ -399,70 +399,67 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     }
 }
 
-// Forces (forces.cpp): gravity + penalty, springs (Eq. 2), area (Eq. 4), pressure (Eqs. 3-5),
-// each loop in the scalar loop's order. Leaves the area and the clamp flag per lane in scratch.
+// Forces (forces.cpp): gravity + penalty, springs (Eq. 2), area (Eq. 4), pressure (Eqs. 3-5).
+// Leaves the area and the clamp flag per lane in scratch. compute_forces' first three loops
+// (fx = gravity + penalty, the springs, the area) run as one loop over the springs, in the
+// same order per point: a point's force starts from gravity + penalty where it is first
+// touched (as spring i's first end for point 0, as spring i-1's second end for the others),
+// then takes the springs' terms in spring order, and the area sums the same terms in the same
+// order; the area depends on the positions alone, which forces() does not change. Point 0's
+// start is written by spring 0 and read back by the last spring (First, Last below).
+template <int L, bool First, bool Last>
+void spring_row(const BatchConstants& c, const BatchLanes& b, int i, int j, double* __restrict area) {
+    const double gx = c.gx, gy = c.gy, ks = c.ks, kd = c.kd;
+    const double* __restrict xi = b.x + i * L;
+    const double* __restrict yi = b.y + i * L;
+    const double* __restrict xj = b.x + j * L;
+    const double* __restrict yj = b.y + j * L;
+    const double* __restrict vxi = b.vx + i * L;
+    const double* __restrict vyi = b.vy + i * L;
+    const double* __restrict vxj = b.vx + j * L;
+    const double* __restrict vyj = b.vy + j * L;
+    const double* __restrict pxi = b.px + i * L;
+    const double* __restrict pyi = b.py + i * L;
+    const double* __restrict pxj = b.px + j * L;
+    const double* __restrict pyj = b.py + j * L;
+    const double* __restrict d0 = b.d0 + i * L;
+    double* __restrict fxi = b.fx + i * L;
+    double* __restrict fyi = b.fy + i * L;
+    double* __restrict fxj = b.fx + j * L;
+    double* __restrict fyj = b.fy + j * L;
+#pragma omp simd
+    for (int l = 0; l < L; ++l) {
+        const double rx = xi[l] - xj[l], ry = yi[l] - yj[l];
+        const double len = std::sqrt(rx * rx + ry * ry);
+        const bool ok = len > 0.0;  // coincident points: no direction, no force
+        const double ux = rx / len, uy = ry / len;
+        const double vrel = (vxi[l] - vxj[l]) * ux + (vyi[l] - vyj[l]) * uy;
+        const double f = -ks * (len - d0[l]) - kd * vrel;
+        const double fxi0 = First ? gx + pxi[l] : fxi[l], fyi0 = First ? gy + pyi[l] : fyi[l];
+        const double fxj0 = Last ? fxj[l] : gx + pxj[l], fyj0 = Last ? fyj[l] : gy + pyj[l];
+        const double fxi1 = fxi0 + f * ux, fyi1 = fyi0 + f * uy;
+        fxi[l] = pick(ok, fxi1, fxi0);
+        fyi[l] = pick(ok, fyi1, fyi0);
+        const double fxj1 = fxj0 - f * ux, fyj1 = fyj0 - f * uy;
+        fxj[l] = pick(ok, fxj1, fxj0);
+        fyj[l] = pick(ok, fyj1, fyj0);
+        area[l] += 0.5 * (xi[l] + xj[l]) * (yj[l] - yi[l]);
+    }
+}
+
 template <int L>
 void forces(const BatchConstants& c, const BatchLanes& b) {
-    const int n = c.np, m = n * L;
-    const double gx = c.gx, gy = c.gy, ks = c.ks, kd = c.kd, nRT = c.nRT;
+    const int n = c.np;  // at least 3 (SimParams::validate)
+    const double nRT = c.nRT;
     const double floor_area = c.floor_area;
     double* __restrict area = b.scratch + 1 * L;
     double* __restrict clamped = b.scratch + 2 * L;
     double* __restrict half_p = b.scratch + 3 * L;
-    {
-        double* __restrict fx = b.fx;
-        double* __restrict fy = b.fy;
-        const double* __restrict px = b.px;
-        const double* __restrict py = b.py;
-#pragma omp simd
-        for (int k = 0; k < m; ++k) {
-            fx[k] = gx + px[k];
-            fy[k] = gy + py[k];
-        }
-    }
-    for (int i = 0; i < n; ++i) {
-        const int j = i + 1 == n ? 0 : i + 1;
-        const double* __restrict xi = b.x + i * L;
-        const double* __restrict yi = b.y + i * L;
-        const double* __restrict xj = b.x + j * L;
-        const double* __restrict yj = b.y + j * L;
-        const double* __restrict vxi = b.vx + i * L;
-        const double* __restrict vyi = b.vy + i * L;
-        const double* __restrict vxj = b.vx + j * L;
-        const double* __restrict vyj = b.vy + j * L;
-        const double* __restrict d0 = b.d0 + i * L;
-        double* __restrict fxi = b.fx + i * L;
-        double* __restrict fyi = b.fy + i * L;
-        double* __restrict fxj = b.fx + j * L;
-        double* __restrict fyj = b.fy + j * L;
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-            const double rx = xi[l] - xj[l], ry = yi[l] - yj[l];
-            const double len = std::sqrt(rx * rx + ry * ry);
-            const bool ok = len > 0.0;  // coincident points: no direction, no force
-            const double ux = rx / len, uy = ry / len;
-            const double vrel = (vxi[l] - vxj[l]) * ux + (vyi[l] - vyj[l]) * uy;
-            const double f = -ks * (len - d0[l]) - kd * vrel;
-            const double fxi0 = fxi[l], fyi0 = fyi[l], fxj0 = fxj[l], fyj0 = fyj[l];
-            const double fxi1 = fxi0 + f * ux, fyi1 = fyi0 + f * uy;
-            fxi[l] = pick(ok, fxi1, fxi0);
-            fyi[l] = pick(ok, fyi1, fyi0);
-            const double fxj1 = fxj0 - f * ux, fyj1 = fyj0 - f * uy;
-            fxj[l] = pick(ok, fxj1, fxj0);
-            fyj[l] = pick(ok, fyj1, fyj0);
-        }
-    }
 #pragma omp simd
     for (int l = 0; l < L; ++l) area[l] = 0.0;
-    for (int i = 0; i < n; ++i) {
-        const int j = i + 1 == n ? 0 : i + 1;
-        const double* __restrict xi = b.x + i * L;
-        const double* __restrict yi = b.y + i * L;
-        const double* __restrict xj = b.x + j * L;
-        const double* __restrict yj = b.y + j * L;
-#pragma omp simd
-        for (int l = 0; l < L; ++l) area[l] += 0.5 * (xi[l] + xj[l]) * (yj[l] - yi[l]);
-    }
+    spring_row<L, true, false>(c, b, 0, 1, area);
+    for (int i = 1; i + 1 < n; ++i) spring_row<L, false, false>(c, b, i, i + 1, area);
+    spring_row<L, false, true>(c, b, n - 1, 0, area);
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
         const bool cl = area[l] < floor_area;
