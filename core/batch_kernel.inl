@@ -28,6 +28,26 @@
 // short-circuit branches that would keep GCC from vectorizing a loop.
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
 // zero, a division by zero) are never selected.
+//
+// Where the time goes (AVX2 on an AMD EPYC of the Zen 3 family, 32 lanes, one thread, 200
+// droplets, rdtsc around each phase and callgrind): the constraint passes about half of a
+// step at 45 grains and over 40% at 284. They take about 1.6 times the divider's own time
+// (a sqrt and a division per spring and lane, the passes a serial chain per lane); what
+// keeps them from it is the instruction count per vector and spring (about 54), not memory
+// (the same speed with 16 lanes, whose arrays fit in L1). Collisions come next: at 284 grains about 30% of point-steps start inside a grain and
+// take the scalar resolve, whose scalar sqrt and two divisions are about half its cost.
+// What changed for speed, each bit-identical by the rules above:
+// - pick instead of ?: on stored values: AVX2 had turned the constraint and spring loops'
+//   selects into masked stores, which held the constraint passes at a quarter of the
+//   divider's rate (SSE2 had left them scalar);
+// - the per-lane neighbour lists (rebuild_list) instead of a fine-cell prefilter whose lookup
+//   gathered every point's cell and entries lane by lane;
+// - compute_forces' gravity, springs and area in one pass (spring_row).
+// Tried and slower here: carrying the constraint's shared point in registers over lane
+// blocks of 8 or 16 (a serial chain too short to hide the divider's latency), splitting the
+// passes into a position loop and a velocity loop, 64 lanes, testing a point's candidates
+// eight at a time into a bit mask, and resolving contacts for eight flagged points at once
+// with vector arithmetic (the copying in and out costs more than the scalar divisions).
 
 // pick(c, a, b) is c ? a : b, by bits: a mask from the condition, then and / and-not / or on
 // the bit patterns. The result is one of the two inputs unchanged, exactly as the ternary, but
