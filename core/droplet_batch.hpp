@@ -2,7 +2,8 @@
 // A block of droplets side by side in SIMD lanes: the batch kernel's state (structure of
 // arrays, core/batch_kernel.hpp) and what the driver does with a lane: load a fresh droplet,
 // read a stopped one's measurements, copy a lane (to compact a block into fewer lanes).
-// Sized once; with np = 20 and 32 lanes it holds about 62 KB.
+// Sized once; with np = 20 and 32 lanes it holds about 62 KB, plus about 28 KB of
+// per-lane neighbour lists in the kernel's scratch (core/batch_kernel.inl).
 #include <cstddef>
 #include <memory>
 

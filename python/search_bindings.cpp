@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <future>
 #include <memory>
 #include <optional>
@@ -96,47 +97,37 @@ py::dict space_dict(const SearchSpace& s) {
     return d;
 }
 
-// The trace as columns (record_fields order), numpy arrays by the field's type.
+// One trace column: a numpy array of the field's type (text as an array of str, a list of
+// grains as a list of arrays).
+template <class T>
+py::object column(const std::vector<EvalRecord>& rows, const std::function<const T&(const EvalRecord&)>& get) {
+    if constexpr (std::is_same_v<T, std::string>) {
+        py::list l;
+        for (const EvalRecord& r : rows) l.append(get(r));
+        return py::module_::import("numpy").attr("array")(l, "str");
+    } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+        py::list l;
+        for (const EvalRecord& r : rows) l.append(to_array(get(r)));
+        return l;
+    } else if constexpr (std::is_same_v<T, bool>) {
+        std::vector<std::uint8_t> v;
+        for (const EvalRecord& r : rows) v.push_back(get(r));
+        return to_array(v).attr("astype")("bool");
+    } else {
+        std::vector<T> v;
+        for (const EvalRecord& r : rows) v.push_back(get(r));
+        return to_array(v);
+    }
+}
+
+// The trace as columns named as trace.csv's, every field of the record schema
+// (search/eval_record_fields.inl) but the replay flag.
 py::dict trace_columns(const std::vector<EvalRecord>& rows) {
     py::dict d;
-    std::vector<long> index, stream, local, steps;
-    std::vector<double> wall, value, best, fitness, porosity, tortuosity, stuck, violation;
-    std::vector<std::int8_t> feasible;
-    std::vector<std::int32_t> failed;
-    py::list status;
-    for (const EvalRecord& r : rows) {
-        index.push_back(r.index);
-        stream.push_back(r.stream);
-        local.push_back(r.local);
-        wall.push_back(r.wall);
-        value.push_back(r.e.value);
-        best.push_back(r.best);
-        fitness.push_back(r.e.fitness);
-        feasible.push_back(r.e.feasible);
-        status.append(r.e.status);
-        porosity.push_back(r.e.porosity);
-        tortuosity.push_back(r.e.tortuosity);
-        stuck.push_back(r.e.stuck_fraction);
-        steps.push_back(r.e.steps);
-        violation.push_back(r.e.violation);
-        failed.push_back(r.e.failed);
-    }
-    // Names as trace.csv's columns (search/eval_record_fields.inl).
-    d["evaluation"] = to_array(index);
-    d["stream"] = to_array(stream);
-    d["local"] = to_array(local);
-    d["wall_seconds"] = to_array(wall);
-    d["value"] = to_array(value);
-    d["best_so_far"] = to_array(best);
-    d["fitness"] = to_array(fitness);
-    d["feasible"] = to_array(feasible).attr("astype")("bool");
-    d["status"] = py::module_::import("numpy").attr("array")(status);
-    d["porosity"] = to_array(porosity);
-    d["tortuosity"] = to_array(tortuosity);
-    d["stuck_fraction"] = to_array(stuck);
-    d["steps"] = to_array(steps);
-    d["violation"] = to_array(violation);
-    d["failed"] = to_array(failed);
+#define DROPTORT_RECORD_FIELD(name, key, type, member, csv, doc)                                  \
+    if (std::string(#name) != "replayed")                                                         \
+        d[#name] = column<type>(rows, [](const EvalRecord& r) -> const type& { return r.member; });
+#include "search/eval_record_fields.inl"
     return d;
 }
 
