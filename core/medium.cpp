@@ -1,5 +1,7 @@
 #include "core/medium.hpp"
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 
@@ -33,6 +35,19 @@ void Medium::validate() const {
         if (!(std::isfinite(g.x) && g.x >= 0.0 && g.x <= W)) bad(at + ".x", "in [0, width]", g.x);
         if (!(std::isfinite(g.y) && g.y >= 0.0 && g.y <= H)) bad(at + ".y", "in [0, height]", g.y);
     }
+}
+
+double min_surface_gap(const Medium& m) {
+    double best = std::numeric_limits<double>::infinity();
+    const double W = m.domain.width;
+    for (std::size_t i = 0; i < m.grains.size(); ++i)
+        for (std::size_t j = i + 1; j < m.grains.size(); ++j) {
+            const Grain &a = m.grains[i], &b = m.grains[j];
+            double dx = std::abs(a.x - b.x);
+            if (m.domain.periodic_x) dx = std::min(dx, std::abs(W - dx));
+            best = std::min(best, std::hypot(dx, a.y - b.y) - a.r - b.r);
+        }
+    return best;
 }
 
 }  // namespace droptort

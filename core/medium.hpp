@@ -43,4 +43,9 @@ struct Medium {
     void validate() const;
 };
 
+// The smallest distance between the surfaces of two grains (negative where they overlap;
+// periodic images in x count), or +infinity for fewer than two grains. O(n^2): a check of a
+// layout, not something a simulation step does.
+double min_surface_gap(const Medium& m);
+
 }  // namespace droptort

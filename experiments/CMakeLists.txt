@@ -4,7 +4,8 @@
 #   compare/  droptort compare: optimizer comparisons, their checkpoint and statistics
 #   search/   droptort search: its config, checkpoint and resume
 #   output/   files and pictures: atomic writes, best.json, Cairo rendering, archives, IOHprofiler
-#   mpi/      the work of sweep, compare and search spread over MPI ranks (when built with MPI)
+#   atlas/    droptort atlas: the max-tortuosity atlas over porosity, radius, boundary and gap
+#   mpi/      the work of sweep, compare, search and atlas spread over MPI ranks (when built with MPI)
 add_library(droptort_experiments STATIC
   cli/cli.cpp cli/ctrl_c.cpp cli/generate_command.cpp cli/medium_options.cpp cli/progress_line.cpp
   cli/simulate_command.cpp cli/reference_command.cpp
@@ -13,6 +14,7 @@ add_library(droptort_experiments STATIC
   compare/compare.cpp compare/compare_checkpoint.cpp compare/compare_command.cpp compare/compare_config.cpp
   compare/statistics.cpp
   search/search_command.cpp search/search_folder.cpp
+  atlas/atlas.cpp atlas/atlas_command.cpp
   output/archive_output.cpp output/file_io.cpp output/ioh_output.cpp output/render.cpp
   mpi/candidates_over_ranks.cpp mpi/mpi_session.cpp mpi/work_farm.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

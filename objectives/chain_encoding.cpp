@@ -89,9 +89,10 @@ std::vector<std::size_t> chain_counts(std::size_t n, int chains, int per_chain, 
 // Lays count[c] consecutive grains (from grain 'first' on, in index order) along each chain;
 // q(c) gives chain c's x, y, angle, spacing and bend. The other grains keep their given place.
 // Returns the layout; 'first_of' receives each chain's first grain index.
+// Consecutive grains' surfaces keep at least min_gap apart (the spacing is raised to it).
 template <class ChainParameters>
 std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t>& count, ChainParameters q,
-                               std::vector<std::size_t>* first_of = nullptr) {
+                               std::vector<std::size_t>* first_of = nullptr, double min_gap = 0.0) {
     const std::size_t n = base.grains.size();
     const double W = base.domain.width, H = base.domain.height;
     std::vector<double> x(2 * n);
@@ -106,7 +107,8 @@ std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t
         double px = x0, py = y0, dir = angle;
         for (std::size_t k = 0; k < count[c]; ++k, ++g) {
             if (k > 0) {
-                const double d = spacing * (base.grains[g - 1].r + base.grains[g].r);
+                const double touching = base.grains[g - 1].r + base.grains[g].r;
+                const double d = min_gap > 0.0 ? std::max(spacing * touching, touching + min_gap) : spacing * touching;
                 px += d * std::cos(dir);
                 py += d * std::sin(dir);
                 dir += bend;
@@ -144,7 +146,8 @@ std::vector<double> decode_chains(const Medium& base, int chains, std::span<cons
     });
 }
 
-std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor) {
+std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor,
+                                 double min_gap) {
     std::vector<std::size_t> count = chain_counts(base.grains.size(), ramps, kRampParameters, 4, p);
     std::vector<std::size_t> first;
     std::vector<double> x = lay_chains(
@@ -153,7 +156,10 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
             const double* q = p.data() + c * kRampParameters;
             return ChainGeometry{q[0], q[1], q[2], q[3], 0.0};
         },
-        &first);
+        &first, min_gap);
+    // Grains kept apart cover what the start's cover: no porosity to repair (and a hidden
+    // grain would sit on another).
+    if (min_gap > 0.0) return x;
     // The repair (see the header): hide the longest ramp's last visible grain under its first,
     // step by step, until the layout covers no more of the box than the constraint allows. Its
     // porosity is the objective's own (with_layout wraps and reflects as the objective does).
@@ -220,7 +226,7 @@ EncodedObjective::EncodedObjective(const Objective& inner, const Medium& base, E
 }
 
 std::vector<double> EncodedObjective::decode(std::span<const double> p) const {
-    if (s_.kind == "ramps") return decode_ramps(base_, s_.chains, p, porosity_floor_);
+    if (s_.kind == "ramps") return decode_ramps(base_, s_.chains, p, porosity_floor_, inner_.min_gap());
     return decode_chains(base_, s_.chains, p);
 }
 

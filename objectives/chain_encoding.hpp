@@ -66,8 +66,10 @@ int encoding_parameters(const std::string& kind);
 
 // The full layout (x0, y0, x1, y1, ...) of 'base''s grains that parameters p decode to.
 std::vector<double> decode_chains(const Medium& base, int chains, std::span<const double> p);
-// The same for ramps, repaired up to porosity 'porosity_floor' (see above).
-std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor);
+// The same for ramps, repaired up to porosity 'porosity_floor' (see above); min_gap > 0: the
+// grains of a ramp keep at least that surface gap and no grain is hidden.
+std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor,
+                                 double min_gap = 0.0);
 // The repair's floor for an objective over base's full layout: the lowest porosity its
 // constraint accepts (the start's minus the tolerance; read off constraint() at the start).
 double ramp_porosity_floor(const Objective& objective, const Medium& base);
@@ -83,6 +85,7 @@ public:
     std::string name() const override { return inner_.name(); }
     nlohmann::json settings() const override;
     double constraint(std::span<const double> p) const override { return inner_.constraint(decode(p)); }
+    double min_gap() const override { return inner_.min_gap(); }
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> p, int every) const override {
         return inner_.probe_paths(decode(p), every);
     }

@@ -10,7 +10,7 @@ struct Evaluation {
     double value = 0.0;        // the objective's value (robust: mean T, stuck starts counted by policy)
     double fitness = 0.0;      // what optimizers maximise: value, or a penalised value if infeasible
     bool feasible = false;     // only feasible evaluations can become the best so far
-    std::string status;        // "ok" | "stuck" | "porosity" | "failed"
+    std::string status;        // "ok" | "stuck" | "porosity" | "gap" | "failed"
     double tortuosity = 0.0;   // mean T of the droplets that exited (single: T of the one droplet)
     double porosity = 0.0;     // measured porosity of the layout
     double violation = 0.0;    // porosity constraint violation, >= 0

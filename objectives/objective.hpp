@@ -25,6 +25,9 @@ public:
     // The porosity constraint alone, cheap (no simulation): |phi - phi0| - tol, <= 0 is feasible.
     // Optimizers with native constraints (COBYLA, ISRES, AUGLAG) call it.
     virtual double constraint(std::span<const double> layout) const = 0;
+    // > 0: every two grains' surfaces must stay at least this far apart (a layout that could be
+    // made); builders of layouts (the ramps decoder, the beam search) keep to it.
+    virtual double min_gap() const { return 0.0; }
     // What the droplets did in a layout, for optimizers that use it (path-guided moves): the
     // compact centre-of-mass path of each of the objective's starts, a point every 'every'
     // steps. A probe re-simulates a layout the optimizer has already evaluated; it is not an

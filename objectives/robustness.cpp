@@ -27,9 +27,9 @@ nlohmann::json robustness_settings_to_json(const RobustnessSettings& s) {
     return {{"starts", s.starts}, {"epsilons", s.epsilons}, {"inlet", s.inlet}};
 }
 
-RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path) {
+RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path,
+                                                 RobustnessSettings s) {
     JsonObject o(j, path);
-    RobustnessSettings s;
     o.get("starts", s.starts);
     o.get("epsilons", s.epsilons);
     o.get("inlet", s.inlet);

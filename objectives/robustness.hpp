@@ -45,7 +45,8 @@ std::vector<RobustnessLevel> held_out_robustness(const Medium& m, const SimParam
 // The settings as a config's "robustness" section, and their strict reading (InputError
 // naming the field under 'path').
 nlohmann::json robustness_settings_to_json(const RobustnessSettings& s);
-RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path);
+RobustnessSettings robustness_settings_from_json(const nlohmann::json& j, const std::string& path,
+                                                 RobustnessSettings defaults = {});
 
 // One object per level: {"level": "epsilon", "epsilon": ε, ...} or {"level": "inlet",
 // "epsilon": null, ...}.

@@ -19,6 +19,7 @@ public:
     std::string name() const override { return inner_.name(); }
     nlohmann::json settings() const override;
     double constraint(std::span<const double> reduced) const override;
+    double min_gap() const override { return inner_.min_gap(); }
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> reduced, int every) const override;
 
     std::vector<double> expand(std::span<const double> reduced) const;

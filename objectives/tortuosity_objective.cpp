@@ -32,6 +32,9 @@ const SettingsTable<ObjectiveSettings>& objective_settings_table() {
         t.real_list("offsets", &S::offsets, closed(-1.0, 1.0),
                     "the u_k of the K starts (default: drawn once per search from its seed: common random numbers)")
             .applies_when(robust, "kind robust");
+        t.boolean("middle", &S::middle,
+                  "the first of the K starts is the exact middle (u_0 = 0; the paper's start), the others drawn")
+            .applies_when(robust, "kind robust");
         t.integer("inlet_starts", &S::inlet_starts, 0, 4096,
                   "M more starts across the whole top width, one uniform in each strip of width W / M")
             .applies_when(robust, "kind robust");
@@ -50,6 +53,9 @@ const SettingsTable<ObjectiveSettings>& objective_settings_table() {
                  "(1 + violation / porosity_tolerance)");
         t.real("penalty", &S::penalty, at_least(0.0), "the penalty's weight")
             .applies_when([](const S& s) { return s.infeasible == "penalty"; }, "infeasible penalty");
+        t.real("min_gap", &S::min_gap, closed(0.0, 1.0),
+               "0: grains may overlap; > 0: every two grains' surfaces stay at least this far apart (a medium that "
+               "could be made), a layout closer than that is rejected unsimulated (status gap)");
         t.check([](const S& s, const SettingsTable<S>::Path& at) {
             if (s.kind != "robust") return;
             if (!s.offsets.empty() && static_cast<int>(s.offsets.size()) != s.starts)
@@ -95,6 +101,8 @@ TortuosityObjective::TortuosityObjective(Medium start, SimParams params, Objecti
     } else if (settings_.offsets.empty()) {
         RandomStream rng(seed, kOffsetStream);
         for (int k = 0; k < settings_.starts; ++k) settings_.offsets.push_back(rng.uniform(-1.0, 1.0));
+        // The others stay as drawn, so adding the middle changes one start only.
+        if (settings_.middle) settings_.offsets.front() = 0.0;
     }
     for (double u : settings_.offsets) starts_.push_back(x0 + settings_.jitter * u);
     if (settings_.inlet_offsets.empty()) {
@@ -122,7 +130,9 @@ nlohmann::json TortuosityObjective::settings() const {
 }
 
 double TortuosityObjective::constraint(std::span<const double> layout) const {
-    return std::abs(measured_porosity(with_layout(base_, layout)) - phi0_) - settings_.porosity_tolerance;
+    const Medium m = with_layout(base_, layout);
+    const double porosity = std::abs(measured_porosity(m) - phi0_) - settings_.porosity_tolerance;
+    return settings_.min_gap > 0.0 ? std::max(porosity, settings_.min_gap - min_surface_gap(m)) : porosity;
 }
 
 Evaluation TortuosityObjective::score(const Medium& m, const std::vector<DropletResult>& drops) const {
@@ -176,6 +186,14 @@ Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
         }
     }
     m.porosity = measured_porosity(m);
+    if (settings_.min_gap > 0.0 && min_surface_gap(m) < settings_.min_gap) {
+        // Decided without a droplet: grains closer than the gap make no medium that can be made.
+        Evaluation e;
+        e.status = "gap";
+        e.porosity = m.porosity;
+        e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
+        return e;
+    }
     return score(m, simulate_droplets(m, params_, starts_));
 }
 

@@ -21,6 +21,7 @@ struct ObjectiveSettings {
     int starts = 16;                // K, robust only
     double jitter = 1e-3;           // ε, robust only
     std::vector<double> offsets;    // u_k in [-1, 1]; empty: drawn from the seed
+    bool middle = false;            // drawn offsets: u_0 = 0, the first start the exact middle
     int inlet_starts = 16;          // M, robust only: starts across the width after the K above
     std::vector<double> inlet_offsets;  // v_k in [0, 1); empty: drawn from the seed
     double stuck_value = 0.0;       // T a stuck start contributes to the mean
@@ -28,6 +29,7 @@ struct ObjectiveSettings {
     double porosity_tolerance = 0.02;  // |phi - phi0| <= tol
     std::string infeasible = "reject";  // "reject": fitness 0 | "penalty": value - penalty (1 + violation / tol)
     double penalty = 1.0;
+    double min_gap = 0.0;           // > 0: grains' surfaces at least this far apart, else infeasible ("gap")
 
     void validate() const;  // throws InputError naming the field (the table's checks)
 };
@@ -58,6 +60,7 @@ public:
     std::string name() const override { return settings_.kind; }
     nlohmann::json settings() const override;
     double constraint(std::span<const double> layout) const override;
+    double min_gap() const override { return settings_.min_gap; }
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const override;
 
     // The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.

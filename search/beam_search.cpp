@@ -77,10 +77,10 @@ std::vector<std::vector<PathPoint>> points_between(const std::vector<std::vector
     return out;
 }
 
-// Whether grain 'placed' of x keeps overlap x (r_i + r_j) from grains 0 .. placed - 1 (x wraps
-// over 'width' when periodic).
+// Whether grain 'placed' of x keeps overlap x (r_i + r_j), and at least a surface gap of
+// min_gap, from grains 0 .. placed - 1 (x wraps over 'width' when periodic).
 bool keeps_distance(const std::vector<double>& x, const std::vector<GrainCoords>& grains, std::size_t placed,
-                    double width, bool periodic, double overlap) {
+                    double width, bool periodic, double overlap, double min_gap) {
     const GrainCoords& g = grains[placed];
     for (std::size_t i = 0; i < placed; ++i) {
         double dx = std::abs(x[g.cx] - x[grains[i].cx]);
@@ -88,7 +88,9 @@ bool keeps_distance(const std::vector<double>& x, const std::vector<GrainCoords>
             dx = std::fmod(dx, width);
             dx = std::min(dx, width - dx);
         }
-        const double dy = x[g.cy] - x[grains[i].cy], d = overlap * (g.r + grains[i].r);
+        const double touching = g.r + grains[i].r;
+        const double dy = x[g.cy] - x[grains[i].cy],
+                     d = min_gap > 0.0 ? std::max(overlap * touching, touching + min_gap) : overlap * touching;
         if (dx * dx + dy * dy < d * d) return false;
     }
     return true;
@@ -138,7 +140,7 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
                             const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform(), u4 = rng.uniform();
                             if (!relocate_under_path(x, g.cx, g.cy, g.r, front, height, s_.polish, u1, u2, u3, u4))
                                 break;
-                            placed = keeps_distance(x, grains, p.placed, width, periodic, s_.overlap);
+                            placed = keeps_distance(x, grains, p.placed, width, periodic, s_.overlap, objective.min_gap());
                         }
                         if (!placed) continue;
                         batch.push_back(std::move(x));

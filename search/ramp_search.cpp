@@ -96,7 +96,7 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
         for (const GrainCoords& g : grains) base.grains.push_back({space.start[g.cx], space.start[g.cy], g.r});
         const double porosity_floor = ramp_porosity_floor(ev.objective(), base);
         const auto decode = [&](Ramps& c) {
-            const std::vector<double> xy = decode_ramps(base, c.count, c.p, porosity_floor);
+            const std::vector<double> xy = decode_ramps(base, c.count, c.p, porosity_floor, ev.objective().min_gap());
             c.layout = space.start;
             for (std::size_t g = 0; g < grains.size(); ++g) {
                 c.layout[grains[g].cx] = xy[2 * g];

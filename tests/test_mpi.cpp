@@ -299,5 +299,35 @@ TEST_F(MpiSearch, CheckpointOfThreeRanksResumesWithTwo) {
     expect_same("part", "one");
 }
 
+class MpiAtlas : public MpiCli {
+  protected:
+    void SetUp() override {
+        MpiCli::SetUp();
+        write("atlas.json", R"({"cells": [{"porosity": 0.85, "radius": 0.08, "seeds": [1, 2]},
+                                           {"porosity": 0.9, "radius": 0.08, "boundary": "walls"}],
+                                "budget": {"evaluations": 12},
+                                "search": {"objective": {"starts": 2, "inlet_starts": 2},
+                                           "optimizer_settings": {"samples": 6, "elites": 1, "refine": 6, "batch": 2}},
+                                "held_out": {"starts": 3}, "reference": {"media": 2, "droplets": 3}})");
+    }
+    std::string atlas(const std::string& out) const {
+        return "atlas --quiet --config " + path("atlas.json") + " --out " + path(out);
+    }
+};
+
+// Runs are deterministic units: one, two and three ranks write the same atlas.
+TEST_F(MpiAtlas, OneTwoAndThreeRanksGiveTheSameAtlas) {
+    ASSERT_EQ(run(atlas("one")).code, 0) << slurp(path("stderr"));
+    for (int ranks : {2, 3}) {
+        const std::string out = "ranks" + std::to_string(ranks);
+        const CliRun r = run_mpi(ranks, "--threads 1 " + atlas(out));
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(without_wall_columns(file(out, "atlas.csv")), without_wall_columns(file("one", "atlas.csv"))) << ranks;
+        EXPECT_EQ(json_file(out, "summary.json"), json_file("one", "summary.json")) << ranks;
+        EXPECT_EQ(json_file(out, "cells/phi0.85-r0.080-periodic/seed-2/best.json"),
+                  json_file("one", "cells/phi0.85-r0.080-periodic/seed-2/best.json"));
+    }
+}
+
 }  // namespace
 }  // namespace droptort

@@ -30,6 +30,7 @@ int run_cli(const std::vector<std::string>& args, CliErrors errors) {
         {"optimizers", add_optimizers_command(app, global)},
         {"sweep", add_sweep_command(app, global)},
         {"compare", add_compare_command(app, global)},
+        {"atlas", add_atlas_command(app, global)},
         {"reference", add_reference_command(app, global)},
     };
     // Unknown arguments are collected, not refused by CLI11, so that the error can name the

@@ -24,6 +24,7 @@ Command add_optimizers_command(CLI::App& app, const GlobalOptions& global);
 Command add_sweep_command(CLI::App& app, const GlobalOptions& global);
 Command add_compare_command(CLI::App& app, const GlobalOptions& global);
 Command add_reference_command(CLI::App& app, const GlobalOptions& global);
+Command add_atlas_command(CLI::App& app, const GlobalOptions& global);
 
 
 }  // namespace droptort

@@ -91,12 +91,12 @@ void send(MPI_Comm comm, int dest, int tag, const std::string& bytes) {
 
 }  // namespace
 
-WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress)
+WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int slots)
     : task_(std::move(task)),
       progress_(progress),
       rank_(mpi_rank()),
       size_(mpi_size()),
-      slots_(local_slots()) {
+      slots_(slots > 0 ? slots : local_slots()) {
     auto* comm = new MPI_Comm;
     comm_ = comm;
     MPI_Request r;
@@ -256,7 +256,7 @@ void WorkFarm::serve() {
 
 #else  // built without MPI: mpi_size() is 1 and no command builds a farm
 
-WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress)
+WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int)
     : task_(std::move(task)), progress_(progress) {
     throw std::logic_error("droptort was built without MPI");
 }

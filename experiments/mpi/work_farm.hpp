@@ -38,8 +38,10 @@ class WorkFarm {
     using Done = std::function<void(std::size_t index, std::string result)>;
 
     // Collective over every rank. 'task' runs one unit (from several threads at once);
-    // 'progress' (optional) is this rank's counter that rank 0 sums in remote_progress().
-    WorkFarm(Task task, const std::atomic<long>* progress = nullptr);
+    // 'progress' (optional) is this rank's counter that rank 0 sums in remote_progress();
+    // 'slots': units a rank runs at once (0: one per TBB thread; 1: units that use every
+    // thread themselves, as a time-budgeted search does).
+    WorkFarm(Task task, const std::atomic<long>* progress = nullptr, int slots = 0);
     ~WorkFarm();  // rank 0: ends every rank's serve()
     WorkFarm(const WorkFarm&) = delete;
     WorkFarm& operator=(const WorkFarm&) = delete;
