@@ -1,15 +1,16 @@
 #pragma once
-// One table per settings struct (pagmo's parameter tables; Box2D's one list, many uses): each
-// setting's name, type, range and one-line doc, with its default read off the struct's own
-// default value. The table alone drives parsing and validation (strict: an unknown key names
-// the valid ones and the nearest), the settings written back (best.json, config.json), the
-// listings (`droptort optimizers NAME`) and the generated reference pages, so no setting is
-// spelled in more than one place.
-//
-// A setting may apply only in some configurations (the robust objective's starts, an NLopt
-// algorithm's subsidiary): given where it does not apply, it is an error naming it, never a
-// silent drop; it is not written back there either. Composite settings take a whole table
-// into theirs (include): the ramp search's polish is the path-guided table.
+/// \file
+/// One table per settings struct (pagmo's parameter tables; Box2D's one list, many uses): each
+/// setting's name, type, range and one-line doc, with its default read off the struct's own
+/// default value. The table alone drives parsing and validation (strict: an unknown key names
+/// the valid ones and the nearest), the settings written back (best.json, config.json), the
+/// listings (`droptort optimizers NAME`) and the generated reference pages, so no setting is
+/// spelled in more than one place.
+///
+/// A setting may apply only in some configurations (the robust objective's starts, an NLopt
+/// algorithm's subsidiary): given where it does not apply, it is an error naming it, never a
+/// silent drop; it is not written back there either. Composite settings take a whole table
+/// into theirs (include): the ramp search's polish is the path-guided table.
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -25,9 +26,10 @@
 
 namespace droptort {
 
+/// The type of a setting, as listings name it (setting_type_name).
 enum class SettingType { real, integer, boolean, choice, text, real_list };
 
-// A numeric range; open ends exclude the bound.
+/// A numeric range; open ends exclude the bound.
 struct Range {
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     bool lo_open = false, hi_open = false;
@@ -37,22 +39,23 @@ inline Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 inline Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 
-// What a listing or the reference shows of one setting.
+/// What a listing or the reference shows of one setting.
 struct SettingInfo {
     std::string name;
     SettingType type = SettingType::real;
     nlohmann::json default_value;
-    std::string range;    // "in (0, 1]", "an integer in [1, 4096]", "one of reject, penalty"
+    std::string range;    ///< "in (0, 1]", "an integer in [1, 4096]", "one of reject, penalty"
     std::string doc;
-    std::string applies;  // "" (always) or when it applies, e.g. "kind robust"
+    std::string applies;  ///< "" (always) or when it applies, e.g. "kind robust"
 };
 
 std::string setting_type_name(SettingType t);
 nlohmann::json setting_info_to_json(const SettingInfo& s);
-// "in (0, 1]" (integer: "an integer in [1, 4096]").
+/// "in (0, 1]" (integer: "an integer in [1, 4096]").
 std::string range_text(const Range& r, bool integer);
 bool in_range(double v, const Range& r);
 
+/// The settings table of the settings struct S: parsing, validation, writing back, listing.
 template <class S>
 class SettingsTable {
 public:
@@ -101,7 +104,7 @@ public:
                 throw InputError(path, "must be one of " + name_list(allowed) + " (got \"" + x + "\")" + did_you_mean(x, allowed));
             });
     }
-    // A list of numbers, each in r (empty: none given, as when absent).
+    /// A list of numbers, each in r (empty: none given, as when absent).
     SettingsTable& real_list(const char* name, std::vector<double> S::*m, Range r, const char* doc) {
         return add(
             {name, SettingType::real_list, {}, "numbers " + range_text(r, false), doc, ""},
@@ -118,12 +121,12 @@ public:
                 s.*m = std::move(out);
             });
     }
-    // Any setting through accessors (settings kept in a map, say).
+    /// Any setting through accessors (settings kept in a map, say).
     SettingsTable& entry(SettingInfo info, std::function<nlohmann::json(const S&)> get,
                          std::function<void(S&, const nlohmann::json&, const std::string&)> set) {
         return add(std::move(info), std::move(get), std::move(set));
     }
-    // Every setting of 'inner' (its checks too), reached through s.*sub.
+    /// Every setting of 'inner' (its checks too), reached through s.*sub.
     template <class T>
     SettingsTable& include(const SettingsTable<T>& inner, T S::*sub) {
         for (const auto& e : inner.entries()) {
@@ -139,7 +142,7 @@ public:
             checks_.push_back([c, sub](const S& s, const Path& path) { c(s.*sub, path); });
         return *this;
     }
-    // Every setting of another table of the same struct.
+    /// Every setting of another table of the same struct.
     SettingsTable& include(const SettingsTable& inner) {
         for (const auto& e : inner.entries()) {
             if (find(e.info.name)) throw std::logic_error("setting \"" + e.info.name + "\" is in the table twice");
@@ -148,19 +151,19 @@ public:
         for (const auto& c : inner.checks()) checks_.push_back(c);
         return *this;
     }
-    // The setting added last applies only where 'when' holds ('text' says where, for listings).
+    /// The setting added last applies only where 'when' holds ('text' says where, for listings).
     SettingsTable& applies_when(std::function<bool(const S&)> when, const char* text) {
         entries_.back().applies = std::move(when);
         entries_.back().info.applies = text;
         return *this;
     }
-    // A rule over several settings, checked after parsing (throw InputError(path("key"), ...)).
+    /// A rule over several settings, checked after parsing (throw InputError(path("key"), ...)).
     SettingsTable& check(std::function<void(const S&, const Path&)> rule) {
         checks_.push_back(std::move(rule));
         return *this;
     }
 
-    // Every setting with its default as 'defaults' has it (the struct's own by default).
+    /// Every setting with its default as 'defaults' has it (the struct's own by default).
     std::vector<SettingInfo> info(const S& defaults = S{}) const {
         std::vector<SettingInfo> v;
         for (const Entry& e : entries_) {
@@ -176,11 +179,11 @@ public:
         return v;
     }
 
-    // Reads the settings of the object j into s (keys absent keep s's values). Strict: an
-    // unknown key, a wrong type or range, a setting given where it does not apply and a broken
-    // rule are InputErrors naming the setting under 'path'. 'given' (optional) receives the
-    // keys present. 'inapplicable_ok': a document droptort wrote itself (an older version
-    // wrote settings that did not apply), whose inapplicable settings are read and unused.
+    /// Reads the settings of the object j into s (keys absent keep s's values). Strict: an
+    /// unknown key, a wrong type or range, a setting given where it does not apply and a broken
+    /// rule are InputErrors naming the setting under 'path'. 'given' (optional) receives the
+    /// keys present. 'inapplicable_ok': a document droptort wrote itself (an older version
+    /// wrote settings that did not apply), whose inapplicable settings are read and unused.
     S parse(const nlohmann::json& j, const std::string& path, S s = S{}, std::set<std::string>* given = nullptr,
             bool inapplicable_ok = false) const {
         if (!j.is_null() && !j.is_object())
@@ -209,7 +212,7 @@ public:
         if (given) *given = std::move(present);
         return s;
     }
-    // Every setting that applies, as parse() reads it back.
+    /// Every setting that applies, as parse() reads it back.
     nlohmann::json to_json(const S& s) const {
         nlohmann::json j = nlohmann::json::object();
         for (const Entry& e : entries_)

@@ -1,6 +1,7 @@
 #pragma once
-// The simulation loop composing the kernels, and the many-droplets entry point that sweeps,
-// objectives and the CLI call.
+/// \file
+/// The simulation loop composing the kernels, and the many-droplets entry point that sweeps,
+/// objectives and the CLI call.
 #include <span>
 #include <vector>
 
@@ -13,51 +14,52 @@
 
 namespace droptort {
 
+/// How simulate_droplet and simulate_droplets run and what they record.
 struct SimOptions {
-    bool record_path = false;     // keep the sampled centre-of-mass path and the final ring
-    // > 0: keep a compact path instead (what path-guided searches read): the last path sample
-    // every path_every steps, plus the start and the end. Runs on the batch kernel too, with
-    // the scalar kernel's bits. Ignored when record_path is set.
+    bool record_path = false;     ///< keep the sampled centre-of-mass path and the final ring
+    /// \> 0: keep a compact path instead (what path-guided searches read): the last path sample
+    /// every path_every steps, plus the start and the end. Runs on the batch kernel too, with
+    /// the scalar kernel's bits. Ignored when record_path is set.
     int path_every = 0;
-    int record_area_every = 0;    // > 0: keep (t, y_com, S) every this many steps
-    bool measure_area_ratio = false;  // compute S0 so area_min/max can be reported as S/S0
-    double reference_area = 0.0;  // S0 if already known (0: compute when needed)
+    int record_area_every = 0;    ///< \> 0: keep (t, y_com, S) every this many steps
+    bool measure_area_ratio = false;  ///< compute S0 so area_min/max can be reported as S/S0
+    double reference_area = 0.0;  ///< S0 if already known (0: compute when needed)
     Broadphase broadphase = Broadphase::grid;
-    double start_y = 0.0;         // 0: the default start height, start_height()
-    double record_after_exit = 0.0;  // keep recording the area this long after the exit (Fig. 5)
-    // simulate_droplets runs the batch kernel (core/batch_simulation.cpp): this many droplets
-    // side by side in SIMD lanes, 8, 16 or 32 (0: default_lanes(simd), and the scalar kernel
-    // for fewer than kBatchMinStarts starts). Results do not depend on either setting: every
-    // lane computes the scalar kernel's bits.
+    double start_y = 0.0;         ///< 0: the default start height, start_height()
+    double record_after_exit = 0.0;  ///< keep recording the area this long after the exit (Fig. 5)
+    /// simulate_droplets runs the batch kernel (core/batch_simulation.cpp): this many droplets
+    /// side by side in SIMD lanes, 8, 16 or 32 (0: default_lanes(simd), and the scalar kernel
+    /// for fewer than kBatchMinStarts starts). Results do not depend on either setting: every
+    /// lane computes the scalar kernel's bits.
     int lanes = 0;
-    SimdIsa simd = SimdIsa::automatic;  // the batch kernel's instruction set (tests force others)
+    SimdIsa simd = SimdIsa::automatic;  ///< the batch kernel's instruction set (tests force others)
 };
 
-// Default start: centre at H + r_max + 1.6 R0, above every grain (docs/model.md#measurements).
+/// Default start: centre at H + r_max + 1.6 R0, above every grain (docs/model.md\#measurements).
 double start_height(const Medium& m, const SimParams& p);
 
-// The free-fall equilibrium ring. Uniform gravity does not deform the ring, so this relaxes
-// it without gravity for 0.05 time units and averages the last 0.01.
+/// The free-fall equilibrium ring. Uniform gravity does not deform the ring, so this relaxes
+/// it without gravity for 0.05 time units and averages the last 0.01.
 struct EquilibriumRing {
-    double area;     // S0, the reference of the area ratio S/S0
-    double tension;  // mean spring tension (mean_spring_tension), the Bond number's sigma
+    double area;     ///< S0, the reference of the area ratio S/S0
+    double tension;  ///< mean spring tension (mean_spring_tension), the Bond number's sigma
 };
 EquilibriumRing equilibrium_ring(const SimParams& p);
 inline double equilibrium_area(const SimParams& p) { return equilibrium_ring(p).area; }
 
-// One droplet from x0 at rest. Allocates only at the start (and for recordings).
+/// One droplet from x0 at rest. Allocates only at the start (and for recordings).
 DropletResult simulate_droplet(const Medium& m, const GrainGrid& grid, const SimParams& p, double x0,
                                const SimOptions& opt = {});
 
-// With lanes = 0, fewer starts than this run on the scalar kernel, which is faster for them.
+/// With lanes = 0, fewer starts than this run on the scalar kernel, which is faster for them.
 inline constexpr std::size_t kBatchMinStarts = 4;
 
-// Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
-// depends only on its own start and equals simulate_droplet's bit for bit, for any thread
-// count, lane width or instruction set. Runs the batch kernel (also for a compact path,
-// path_every); with recordings (record_path, record_area_every), or fewer than kBatchMinStarts starts and lanes = 0, every droplet runs
-// simulate_droplet instead. Throws InputError for bad
-// parameters, lanes not in {0, 8, 16, 32} or a simd the CPU does not support.
+/// Many droplets in one medium, in parallel (TBB), results in the order of x0s. Each result
+/// depends only on its own start and equals simulate_droplet's bit for bit, for any thread
+/// count, lane width or instruction set. Runs the batch kernel (also for a compact path,
+/// path_every); with recordings (record_path, record_area_every), or fewer than kBatchMinStarts starts and lanes = 0, every droplet runs
+/// simulate_droplet instead. Throws InputError for bad
+/// parameters, lanes not in {0, 8, 16, 32} or a simd the CPU does not support.
 std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
                                              std::span<const double> x0s,
                                              const SimOptions& opt = {});

@@ -1,23 +1,25 @@
 #pragma once
-// What one evaluation of a grain layout measured: the objective's value, what an optimizer
-// maximises, and the feasibility the evaluator needs to keep the best honest.
+/// \file
+/// What one evaluation of a grain layout measured: the objective's value, what an optimizer
+/// maximises, and the feasibility the evaluator needs to keep the best honest.
 #include <string>
 #include <vector>
 
 namespace droptort {
 
+/// One layout's evaluation by an objective.
 struct Evaluation {
-    double value = 0.0;        // the objective's value (robust: mean T, stuck starts counted by policy)
-    double fitness = 0.0;      // what optimizers maximise: value, or a penalised value if infeasible
-    bool feasible = false;     // only feasible evaluations can become the best so far
-    std::string status;        // "ok" | "stuck" | "porosity" | "failed"
-    double tortuosity = 0.0;   // mean T of the droplets that exited (single: T of the one droplet)
-    double porosity = 0.0;     // measured porosity of the layout
-    double violation = 0.0;    // porosity constraint violation, >= 0
+    double value = 0.0;        ///< the objective's value (robust: mean T, stuck starts counted by policy)
+    double fitness = 0.0;      ///< what optimizers maximise: value, or a penalised value if infeasible
+    bool feasible = false;     ///< only feasible evaluations can become the best so far
+    std::string status;        ///< "ok" | "stuck" | "porosity" | "failed"
+    double tortuosity = 0.0;   ///< mean T of the droplets that exited (single: T of the one droplet)
+    double porosity = 0.0;     ///< measured porosity of the layout
+    double violation = 0.0;    ///< porosity constraint violation, >= 0
     double stuck_fraction = 0.0;
-    int failed = 0;            // droplets whose run failed (NaN, blow-up)
-    long steps = 0;            // time steps simulated, all droplets
-    std::vector<int> touched_grains;  // union over the droplets, ascending
+    int failed = 0;            ///< droplets whose run failed (NaN, blow-up)
+    long steps = 0;            ///< time steps simulated, all droplets
+    std::vector<int> touched_grains;  ///< union over the droplets, ascending
 };
 
 }  // namespace droptort

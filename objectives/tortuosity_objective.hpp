@@ -1,9 +1,10 @@
 #pragma once
-// Droplet tortuosity of a grain layout (docs/model.md#objectives-and-search): the paper's `single` objective (T of one
-// droplet started at the middle top) and the default `robust` one (mean T over K starts
-// x0 + ε u_k, offsets u_k drawn once per search: common random numbers), optionally with M
-// more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which
-// traps the droplets entering elsewhere than the middle pays for it in the search.
+/// \file
+/// Droplet tortuosity of a grain layout (docs/model.md\#objectives-and-search): the paper's `single` objective (T of one
+/// droplet started at the middle top) and the default `robust` one (mean T over K starts
+/// x0 + ε u_k, offsets u_k drawn once per search: common random numbers), optionally with M
+/// more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which
+/// traps the droplets entering elsewhere than the middle pays for it in the search.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,41 +17,43 @@
 
 namespace droptort {
 
+/// The settings of the tortuosity objective (a config's "objective"); the defaults are the default search's.
 struct ObjectiveSettings {
-    std::string kind = "robust";    // "single" | "robust"
-    int starts = 16;                // K, robust only
-    double jitter = 1e-3;           // ε, robust only
-    std::vector<double> offsets;    // u_k in [-1, 1]; empty: drawn from the seed
-    int inlet_starts = 16;          // M, robust only: starts across the width after the K above
-    std::vector<double> inlet_offsets;  // v_k in [0, 1); empty: drawn from the seed
-    double stuck_value = 0.0;       // T a stuck start contributes to the mean
-    double max_stuck_fraction = 0.25;  // robust: more stuck starts than this is infeasible
-    double porosity_tolerance = 0.02;  // |phi - phi0| <= tol
-    std::string infeasible = "reject";  // "reject": fitness 0 | "penalty": value - penalty (1 + violation / tol)
+    std::string kind = "robust";    ///< "single" | "robust"
+    int starts = 16;                ///< K, robust only
+    double jitter = 1e-3;           ///< ε, robust only
+    std::vector<double> offsets;    ///< u_k in [-1, 1]; empty: drawn from the seed
+    int inlet_starts = 16;          ///< M, robust only: starts across the width after the K above
+    std::vector<double> inlet_offsets;  ///< v_k in [0, 1); empty: drawn from the seed
+    double stuck_value = 0.0;       ///< T a stuck start contributes to the mean
+    double max_stuck_fraction = 0.25;  ///< robust: more stuck starts than this is infeasible
+    double porosity_tolerance = 0.02;  ///< |phi - phi0| <= tol
+    std::string infeasible = "reject";  ///< "reject": fitness 0 | "penalty": value - penalty (1 + violation / tol)
     double penalty = 1.0;
 
-    void validate() const;  // throws InputError naming the field (the table's checks)
+    void validate() const;  ///< throws InputError naming the field (the table's checks)
 };
 
-// The objective's settings table: parsing, validation, the settings written back and the
-// reference (core/settings_table.hpp). Settings of the robust objective given with
-// kind "single" are errors, not silently ignored.
+/// The objective's settings table: parsing, validation, the settings written back and the
+/// reference (core/settings_table.hpp). Settings of the robust objective given with
+/// kind "single" are errors, not silently ignored.
 const SettingsTable<ObjectiveSettings>& objective_settings_table();
 
-// The settings as a config's "objective" section: the settings that apply to the kind, offsets
-// only where given, so a config without them reads back the same.
+/// The settings as a config's "objective" section: the settings that apply to the kind, offsets
+/// only where given, so a config without them reads back the same.
 nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
-// Its inverse, strict (a "start_porosity", which best.json writes for information, is skipped).
-// 'written_by_droptort': settings droptort saved itself (best.json, a search's config.json),
-// where older versions wrote the robust settings for the single objective too (read and
-// unused there) and left out inlet_starts when it was 0 (its default then).
+/// Its inverse, strict (a "start_porosity", which best.json writes for information, is skipped).
+/// 'written_by_droptort': settings droptort saved itself (best.json, a search's config.json),
+/// where older versions wrote the robust settings for the single objective too (read and
+/// unused there) and left out inlet_starts when it was 0 (its default then).
 ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path,
                                                bool written_by_droptort = false);
 
+/// The single and robust objectives over a medium's grain layout.
 class TortuosityObjective final : public Objective {
 public:
-    // 'start' is the starting layout (its porosity is phi0); offsets are drawn from 'seed'
-    // unless given in the settings.
+    /// 'start' is the starting layout (its porosity is phi0); offsets are drawn from 'seed'
+    /// unless given in the settings.
     TortuosityObjective(Medium start, SimParams params, ObjectiveSettings settings, std::uint64_t seed);
 
     Evaluation evaluate(std::span<const double> layout) const override;
@@ -60,12 +63,12 @@ public:
     double constraint(std::span<const double> layout) const override;
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const override;
 
-    // The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.
+    /// The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.
     const std::vector<double>& start_xs() const { return starts_; }
     double start_porosity() const { return phi0_; }
     const Medium& base() const { return base_; }
     const SimParams& params() const { return params_; }
-    // The value and the rest from already simulated droplets (used by evaluate and replays).
+    /// The value and the rest from already simulated droplets (used by evaluate and replays).
     Evaluation score(const Medium& layout_medium, const std::vector<DropletResult>& drops) const;
 
 private:

@@ -1,23 +1,25 @@
 #pragma once
-// The one budget every optimizer runs under (the NLopt lesson: uniform stopping rules).
+/// \file
+/// The one budget every optimizer runs under (the NLopt lesson: uniform stopping rules).
 #include <atomic>
 
 namespace droptort {
 
-// Live counters for a progress display, shared by an evaluator and its multi-start children
-// (records of children reach the trace only when a run ends; these move at once).
+/// Live counters for a progress display, shared by an evaluator and its multi-start children
+/// (records of children reach the trace only when a run ends; these move at once).
 struct Progress {
     std::atomic<long> evaluations{0};
-    std::atomic<long> failed{0};  // evaluations whose simulation failed (NaN, blow-up)
+    std::atomic<long> failed{0};  ///< evaluations whose simulation failed (NaN, blow-up)
     std::atomic<double> best{-1e300};
 };
 
+/// When a search stops: evaluations, wall time, a target value or a cancel flag, whichever comes first.
 struct Budget {
     long max_evaluations = 1000;
-    double max_seconds = 0.0;           // 0: no time limit
-    bool has_target = false;            // stop once the best feasible value reaches target
+    double max_seconds = 0.0;           ///< 0: no time limit
+    bool has_target = false;            ///< stop once the best feasible value reaches target
     double target = 0.0;
-    const std::atomic<bool>* cancel = nullptr;  // set by Ctrl-C: stop after the batch in flight
+    const std::atomic<bool>* cancel = nullptr;  ///< set by Ctrl-C: stop after the batch in flight
     Progress* progress = nullptr;
 };
 

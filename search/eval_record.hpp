@@ -1,7 +1,8 @@
 #pragma once
-// One evaluation as the evaluator saw it: the trace row, and the checkpoint line a resumed
-// search replays instead of simulating again. Its fields are listed once, in
-// search/eval_record_fields.inl, and every layout below follows from that list.
+/// \file
+/// One evaluation as the evaluator saw it: the trace row, and the checkpoint line a resumed
+/// search replays instead of simulating again. Its fields are listed once, in
+/// search/eval_record_fields.inl, and every layout below follows from that list.
 #include <cstdint>
 #include <cstdio>
 #include <span>
@@ -14,37 +15,38 @@
 
 namespace droptort {
 
+/// One evaluation with its place in the search: a trace row and a checkpoint line.
 struct EvalRecord {
-    long index = 0;           // 1-based evaluation number of the search
-    int stream = 0;           // 0: the main evaluator; k: multi-start run k
-    long local = 0;           // 1-based evaluation number within its stream
-    double wall = 0.0;        // seconds since the search started
-    std::uint64_t hash = 0;   // of the candidate's coordinates: a replay must see the same ones
-    double best = 0.0;        // best feasible value after this evaluation (NaN before any)
-    bool replayed = false;    // served from a checkpoint
+    long index = 0;           ///< 1-based evaluation number of the search
+    int stream = 0;           ///< 0: the main evaluator; k: multi-start run k
+    long local = 0;           ///< 1-based evaluation number within its stream
+    double wall = 0.0;        ///< seconds since the search started
+    std::uint64_t hash = 0;   ///< of the candidate's coordinates: a replay must see the same ones
+    double best = 0.0;        ///< best feasible value after this evaluation (NaN before any)
+    bool replayed = false;    ///< served from a checkpoint
     Evaluation e;
 };
 
 std::uint64_t hash_candidate(std::span<const double> x);
 
-// The checkpoint line (doubles that are not finite as null) and its strict inverse.
+/// The checkpoint line (doubles that are not finite as null) and its strict inverse.
 nlohmann::json record_to_json(const EvalRecord& r);
 EvalRecord record_from_json(const nlohmann::json& j, const std::string& where);
 
-// The binary layout of a multi-start child's spill file: every field, in list order.
-void write_record(std::FILE* f, const EvalRecord& r);  // throws std::runtime_error on a write error
-bool read_record(std::FILE* f, EvalRecord& r);         // false at the end; throws on a torn record
+/// The binary layout of a multi-start child's spill file: every field, in list order.
+void write_record(std::FILE* f, const EvalRecord& r);  ///< throws std::runtime_error on a write error
+bool read_record(std::FILE* f, EvalRecord& r);         ///< false at the end; throws on a torn record
 
-// trace.csv: the header line and one row (each with its newline).
+/// trace.csv: the header line and one row (each with its newline).
 std::string trace_csv_header();
 std::string trace_csv_row(const EvalRecord& r);
 
-// The list itself, for the Python module's trace arrays and the generated reference.
+/// The list itself, for the Python module's trace arrays and the generated reference.
 struct RecordField {
-    std::string name;  // trace.csv's column (also where the field is not a column)
-    std::string key;   // the checkpoint's key ("" : none)
-    std::string type;  // "integer", "number", "boolean", "text", "integer list"
-    bool csv;          // a trace.csv column
+    std::string name;  ///< trace.csv's column (also where the field is not a column)
+    std::string key;   ///< the checkpoint's key ("" : none)
+    std::string type;  ///< "integer", "number", "boolean", "text", "integer list"
+    bool csv;          ///< a trace.csv column
     std::string doc;
 };
 const std::vector<RecordField>& record_fields();
