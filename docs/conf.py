@@ -36,6 +36,9 @@ html_show_sourcelink = False
 sys.path.insert(0, os.path.join(ROOT, "python"))
 autodoc_mock_imports = ["droptort._droptort"]
 numpydoc_show_class_members = False
+# Types of other packages named in signatures and docstrings (no intersphinx: the site builds
+# without network), and the mocked compiled module's.
+nitpick_ignore = [("py:class", "numpy.ndarray"), ("py:class", "matplotlib.axes.Axes")]
 
 # C++: Doxygen's XML in the build folder, made here if scripts/docs.sh has not made it.
 DOXYGEN_XML = os.path.join(ROOT, "build", "docs", "doxygen", "xml")
@@ -45,3 +48,12 @@ if not os.path.exists(os.path.join(DOXYGEN_XML, "index.xml")):
 breathe_projects = {"droptort": DOXYGEN_XML}
 breathe_default_project = "droptort"
 breathe_domain_by_extension = {"hpp": "cpp", "cpp": "cpp"}
+# What the C++ API page cannot link, and says in plain text: other libraries' types (nlohmann's
+# JSON, the C library's NAN), the namespace itself, and droptort's own classes and files that
+# the page does not document (breathe links them by Doxygen's ids).
+nitpick_ignore_regex = [
+    ("cpp:identifier", r"(nlohmann|NAN|droptort)(::.*)?"),
+    ("cpp:identifier", r"(SimdIsa|CandidateFarm|GrainGrid|EncodingSettings|Sink|Path)(::.*)?"),
+    ("ref", r"(class|struct|namespace)droptort_1_1.*"),
+    ("ref", r".*_8(hpp|inl)"),
+]
