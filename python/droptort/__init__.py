@@ -12,7 +12,7 @@ the bad field. Ctrl-C (KeyboardInterrupt):
 
 - ``simulate`` stops between chunks of droplets and raises ``KeyboardInterrupt``;
 - ``search`` stops after the batch in flight, as the CLI does, and raises
-  :class:`SearchInterrupted` (a ``KeyboardInterrupt``) whose ``result`` is the best layout so
+  :class:`~droptort.session.SearchInterrupted` (a ``KeyboardInterrupt``) whose ``result`` is the best layout so
   far (``stop_reason == "interrupted"``); with ``out`` its folder is complete and
   ``resume=True`` continues it;
 - ``compare`` and ``sweep`` keep every finished run in their folder and raise

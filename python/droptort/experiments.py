@@ -38,18 +38,46 @@ def _renamed(e: InputError, files: Optional[dict] = None) -> InputError:
 
 
 def run_cli(args, *, poll: Optional[Callable[[], Any]] = None, poll_seconds: float = 0.2):
-    """Runs ``droptort <args>`` in-process (the executable's code path), GIL released.
-    Returns (exit code, interrupted by Ctrl-C). Input errors raise InputError."""
+    """Runs ``droptort <args>`` in-process (the executable's code path), the GIL released.
+
+    Parameters
+    ----------
+    args : list of str
+        The command line after ``droptort`` (``["sweep", "--config", "c.json", "--out", "o"]``).
+    poll : callable, optional
+        Called every ``poll_seconds`` while the command runs.
+    poll_seconds : float
+        The polling interval.
+
+    Returns
+    -------
+    tuple
+        ``(exit code, interrupted by Ctrl-C)``.
+
+    Raises
+    ------
+    InputError
+        Bad input, naming the field or flag.
+    """
     return _core.run_cli([str(a) for a in args], poll, poll_seconds)
 
 
 @dataclass
 class ExperimentResult:
-    """A sweep's or comparison's output folder and its summary.json."""
+    """A sweep's or comparison's output folder and its ``summary.json``.
+
+    Attributes
+    ----------
+    out : str
+        The output folder.
+    summary : dict
+        Its ``summary.json``.
+    """
     out: str
     summary: dict
 
     def path(self, name: str) -> str:
+        """The path of a file in the output folder (``result.path("runs.csv")``)."""
         return os.path.join(self.out, name)
 
 
@@ -138,16 +166,52 @@ def _experiment(command: str, config, out: Optional[str], threads: Optional[int]
 
 def sweep(config, *, out: Optional[str] = None, threads: Optional[int] = None,
           callback: Optional[Callable[[dict], Any]] = None, progress: bool = False) -> ExperimentResult:
-    """``droptort sweep``: the paper's T(phi) protocol from a droptort.sweep/1 config (dict or
-    file) into ``out`` (default: a new temporary folder, kept). Resumes a folder it finds.
-    ``callback(info)`` (info: done, total media) and ``progress`` report finished media."""
+    """``droptort sweep`` in-process: the paper's T(phi) protocol.
+
+    Parameters
+    ----------
+    config : dict or str
+        A droptort.sweep/1 config, or its file.
+    out : str, optional
+        The output folder (default: a new temporary folder, kept). A folder holding a sweep of
+        the same config is resumed.
+    threads : int, optional
+        Worker threads (default: all cores).
+    callback : callable, optional
+        ``callback(info)`` with ``info["done"]`` and ``info["total"]`` media as media finish.
+    progress : bool
+        A progress bar.
+
+    Returns
+    -------
+    ExperimentResult
+        The folder and its ``summary.json``.
+    """
     return _experiment("sweep", config, out, threads, callback, progress)
 
 
 def compare(config, *, out: Optional[str] = None, threads: Optional[int] = None,
             callback: Optional[Callable[[dict], Any]] = None, progress: bool = False) -> ExperimentResult:
-    """``droptort compare``: optimizers x objectives x instances x seeds from a
-    droptort.compare/1 config (dict or file) into ``out`` (default: a new temporary folder,
-    kept): summary.json, runs.csv, traces.csv, ..., and the IOHprofiler data in ``out/ioh``.
-    ``callback(info)`` (info: done, total runs) and ``progress`` report finished runs."""
+    """``droptort compare`` in-process: optimizers x objectives x instances x seeds.
+
+    Parameters
+    ----------
+    config : dict or str
+        A droptort.compare/1 config, or its file.
+    out : str, optional
+        The output folder (default: a new temporary folder, kept): ``summary.json``,
+        ``runs.csv``, ``traces.csv``, ..., and the IOHprofiler data in ``out/ioh``. A folder
+        holding the same comparison is resumed.
+    threads : int, optional
+        Worker threads (default: all cores).
+    callback : callable, optional
+        ``callback(info)`` with ``info["done"]`` and ``info["total"]`` runs as runs finish.
+    progress : bool
+        A progress bar.
+
+    Returns
+    -------
+    ExperimentResult
+        The folder and its ``summary.json``.
+    """
     return _experiment("compare", config, out, threads, callback, progress)

@@ -17,6 +17,37 @@ class Medium:
     ``generate``. Validated by the C++ code, which also measures ``porosity`` (exact area of
     the union of the discs inside the box). ``x``, ``y``, ``r`` are read-only arrays; use
     ``with_positions`` for a moved layout.
+
+    Parameters
+    ----------
+    x, y, r : array_like
+        Grain centres and radii, one value per grain.
+    width, height : float
+        The box [0, width] x [0, height].
+    periodic_x : bool
+        Periodic in x (True) or solid walls at x = 0 and x = width.
+    overlapping : bool
+        Whether the grains may overlap (provenance: how the medium was made).
+    generator : dict, optional
+        Provenance, as droptort.medium/1's ``generator``.
+
+    Attributes
+    ----------
+    x, y, r : numpy.ndarray
+        Grain centres and radii (read-only).
+    width, height : float
+        The box.
+    periodic_x, overlapping : bool
+        As given.
+    porosity : float
+        The measured porosity.
+    generator : dict
+        How the medium was made (provenance; ``{}`` when not given).
+
+    Raises
+    ------
+    InputError
+        A grain outside the box, a bad radius, a bad box or more than 20 000 grains.
     """
 
     def __init__(self, x, y, r, *, width: float = 1.0, height: float = 1.0, periodic_x: bool = True,
@@ -62,9 +93,11 @@ class Medium:
         return json.dumps(self._doc, indent=indent)
 
     def to_dict(self) -> dict:
+        """The droptort.medium/1 document as a new dict."""
         return json.loads(json.dumps(self._doc))
 
     def save(self, path) -> None:
+        """Writes the medium to a droptort.medium/1 file."""
         with open(path, "w") as f:
             f.write(self.to_json(indent=1) + "\n")
 
@@ -101,9 +134,38 @@ class Medium:
 def generate(porosity: Optional[float] = None, *, radius: float = 0.05, seed: int = 1, count: Optional[int] = None,
              radius_max: float = 0.0, non_overlapping: bool = False, gap: float = 0.13, width: float = 1.0,
              height: float = 1.0, walls: bool = False) -> Medium:
-    """A random medium, as ``droptort generate``: overlapping discs (Boolean model) or, with
-    ``non_overlapping``, random sequential addition with a minimum surface gap ``gap`` x r.
-    Give a target ``porosity`` (default 0.7) or a grain ``count``."""
+    """A random medium, as ``droptort generate``.
+
+    Overlapping discs (the Boolean model) or, with ``non_overlapping``, random sequential
+    addition with a minimum surface gap of ``gap`` x r. Give a target ``porosity`` or a grain
+    ``count``, not both.
+
+    Parameters
+    ----------
+    porosity : float, optional
+        Target porosity (default 0.7 when no ``count`` is given).
+    radius : float
+        Grain radius (the smallest, with ``radius_max``).
+    seed : int
+        The generator's seed; ``generate(porosity=0.7, seed=1)`` is the embedded default medium.
+    count : int, optional
+        Number of grains instead of a target porosity.
+    radius_max : float
+        > 0: radii uniform in [radius, radius_max].
+    non_overlapping : bool
+        Random sequential addition instead of overlapping discs.
+    gap : float
+        Non-overlapping: the minimum surface gap, in radii.
+    width, height : float
+        The box.
+    walls : bool
+        Solid side walls instead of periodic x.
+
+    Returns
+    -------
+    Medium
+        The medium, its porosity measured.
+    """
     if count is not None and porosity is not None:
         raise _input_error("count", "give either porosity or count, not both")
     if seed < 0:
@@ -117,7 +179,18 @@ def generate(porosity: Optional[float] = None, *, radius: float = 0.05, seed: in
 
 
 def load(path) -> Medium:
-    """The medium of a droptort.medium/1 file or of a search's best.json (droptort.best/1)."""
+    """The medium of a droptort.medium/1 file or of a search's ``best.json`` (droptort.best/1).
+
+    Parameters
+    ----------
+    path : str
+        The file.
+
+    Returns
+    -------
+    Medium
+        The medium (a ``best.json``'s best layout).
+    """
     with open(path) as f:
         doc = json.load(f)
     if doc.get("schema") == "droptort.best/1":
@@ -126,7 +199,13 @@ def load(path) -> Medium:
 
 
 def default_params() -> dict:
-    """The simulation parameters' defaults (docs/model.md), as the params JSON's fields."""
+    """The simulation parameters' defaults, as droptort.params/1's fields.
+
+    Returns
+    -------
+    dict
+        Every parameter with its default (the paper's appendix set, :doc:`/model`).
+    """
     return json.loads(_core.default_params())
 
 

@@ -1,7 +1,7 @@
 """Pictures of media and droplet paths with matplotlib, in the style of the CLI's PNGs
 (experiments/output/render.cpp): grains grey, the grains a droplet touched darker, periodic images cut
 at the box's sides, centre-of-mass paths wrapped into the box (blue: exited, red: stuck or
-failed), the final ring black, the starts green."""
+failed), the final ring black."""
 from __future__ import annotations
 
 from typing import Optional
@@ -25,8 +25,29 @@ def _wrapped_segments(x: np.ndarray, y: np.ndarray, width: float, periodic: bool
 
 def draw(medium: Medium, result: Optional[SimResult] = None, *, ax=None, title: Optional[str] = None,
          rings: bool = True, alpha: Optional[float] = None):
-    """Draws the medium and, with a SimResult of simulate(..., record_path=True), every droplet's
-    path (and final ring). Returns the matplotlib Axes."""
+    """Draws a medium and, optionally, droplets' paths through it.
+
+    Parameters
+    ----------
+    medium : Medium
+        The medium: grains grey, the grains the droplets touched darker.
+    result : SimResult, optional
+        Droplets from ``simulate(..., record_path=True)``: their centre-of-mass paths (blue:
+        exited, red: stuck or failed) and final rings.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    title : str, optional
+        The title (default: the porosity, and T of a single droplet or the mean T of several).
+    rings : bool
+        Draw the final rings.
+    alpha : float, optional
+        The paths' opacity (default 1 for one droplet, 0.5 for several).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     import matplotlib.pyplot as plt
     from matplotlib.collections import PatchCollection
     from matplotlib.patches import Circle, Rectangle
@@ -78,7 +99,23 @@ def draw(medium: Medium, result: Optional[SimResult] = None, *, ax=None, title: 
 
 
 def draw_search(result: SearchResult, *, ax=None, title: Optional[str] = None):
-    """The best layout of a search with the path of its middle start replayed (as best.png)."""
+    """The best layout of a search with the path of its middle start replayed.
+
+    Parameters
+    ----------
+    result : SearchResult
+        What :func:`droptort.session.search` or :func:`~droptort.session.load_result` returned.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    title : str, optional
+        The title (default: the optimizer, the objective's value, the middle start's T and the
+        held-out means at 1e-3 and across the inlet).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     m = result.medium
     replay = simulate(m, [0.5 * m.width], result.params, record_path=True)
     if title is None:

@@ -32,7 +32,27 @@ def epsilon_name(epsilon: float) -> str:
 
 @dataclass(frozen=True)
 class HeldOutLevel:
-    """One level of a held-out report: T over fresh starts the search never saw."""
+    """One level of a held-out report: T over fresh starts the search never saw.
+
+    Attributes
+    ----------
+    name : str
+        ``"1e-9"``, ``"1e-6"``, ``"1e-3"``, ... for the epsilon levels, ``"inlet"`` for the
+        level across the top width.
+    epsilon : float or None
+        The starts' spread around the middle, x0 + epsilon u with u in [-1, 1] (None for the
+        inlet level).
+    starts : int
+        Fresh starts in the level (50 by default).
+    mean : float
+        Mean T with stuck and failed starts counted as T = 0: the headline.
+    mean_exited, median, min : float
+        Mean, median and minimum T over the starts that exited.
+    stuck_fraction : float
+        Fraction of the starts that ended stuck.
+    failed : int
+        Starts whose simulation failed (NaN, blow-up).
+    """
     name: str                  # "1e-3", ..., "inlet"
     epsilon: Optional[float]   # the starts' spread around the middle (None for the inlet level)
     starts: int
@@ -45,8 +65,17 @@ class HeldOutLevel:
 
 
 class HeldOut(Mapping):
-    """A held-out report, its levels by name: ``report["1e-3"]``, ``report[1e-3]``,
-    ``report["inlet"]`` (iteration gives the names in report order)."""
+    """A held-out report, its levels by name.
+
+    A read-only mapping from level names to :class:`HeldOutLevel`: ``report["1e-3"]`` (an
+    epsilon, as a name or as a number: ``report[1e-3]``) and ``report["inlet"]``; iteration gives
+    the names in report order (the epsilon levels, then the inlet level).
+
+    Parameters
+    ----------
+    levels : list of dict
+        The levels as ``best.json``'s ``robustness`` stores them.
+    """
 
     def __init__(self, levels: list):
         self._levels = {}
@@ -87,8 +116,37 @@ class HeldOut(Mapping):
 
 @dataclass
 class SearchResult:
-    """A search's best layout (best.json, droptort.best/1) with its held-out report. Judge it by
-    ``held_out`` (fresh starts), not by ``value`` (the objective's own starts)."""
+    """A search's best layout (``best.json``, droptort.best/1) with its held-out report.
+
+    Judge it by ``held_out`` (fresh starts), not by ``value`` (the objective's own starts, which
+    the optimizer fitted).
+
+    Attributes
+    ----------
+    medium : Medium
+        The best layout.
+    value : float
+        The objective's value of the best layout.
+    tortuosity : float
+        T of one droplet from the middle top of the best layout.
+    single_status : str
+        How that droplet ended: ``"exited"``, ``"stuck"`` or ``"failed"``.
+    held_out : HeldOut
+        The held-out report, its levels by name (``held_out["1e-3"]``, ``held_out["inlet"]``).
+    evaluations : int
+        Evaluations the search made.
+    stop_reason : str
+        ``"evaluations"``, ``"time"``, ``"target"`` or ``"interrupted"``.
+    best : dict
+        The whole ``best.json``.
+    trace : dict
+        The trace, one numpy array per field of the evaluation record (``trace.csv``'s columns
+        and more).
+    out : str or None
+        The search's folder, when one was given.
+    config : dict
+        The resolved config the search ran (``config.json``).
+    """
     medium: Medium              # the best layout
     value: float                # the objective's value of the best layout
     tortuosity: float           # T of one droplet from the middle top
@@ -103,16 +161,27 @@ class SearchResult:
 
     @property
     def params(self) -> dict:
+        """The simulation parameters of the search (``best.json``'s ``params``)."""
         return self.best["params"]
 
     @property
     def robustness(self) -> list:
-        """The held-out report as best.json stores it (a list of levels); ``held_out`` names them."""
+        """The held-out report as ``best.json`` stores it (a list of levels); ``held_out`` names them."""
         return self.best["robustness"]
 
 
 class SearchInterrupted(KeyboardInterrupt):
-    """Ctrl-C during search: ``result`` holds the best layout found so far."""
+    """Ctrl-C during :func:`search`: ``result`` holds the best layout found so far.
+
+    A ``KeyboardInterrupt``. The search stopped after the batch in flight, as the command line
+    does; with ``out`` its folder is complete and ``search(..., out=..., resume=True)`` continues
+    it.
+
+    Parameters
+    ----------
+    result : SearchResult or None
+        The best layout so far (``stop_reason == "interrupted"``).
+    """
 
     def __init__(self, result: Optional[SearchResult]):
         super().__init__("search interrupted; the best so far is in .result")
@@ -127,13 +196,41 @@ def _result_of(best: dict, trace: dict, out: Optional[str], config: dict) -> Sea
 
 
 def optimizers(describe: bool = False):
-    """Every registered optimizer's name (``droptort optimizers``); with describe, {name: summary}."""
+    """Every registered optimizer, as ``droptort optimizers`` lists them.
+
+    Parameters
+    ----------
+    describe : bool
+        Return each optimizer's one-line summary too.
+
+    Returns
+    -------
+    list of str or dict
+        The names in listing order; with ``describe``, ``{name: summary}``.
+    """
     specs = _core.optimizer_specs()
     return {s["name"]: s["summary"] for s in specs} if describe else [s["name"] for s in specs]
 
 
 def optimizer_settings(name: str) -> list:
-    """An optimizer's settings table: [{name, type, default, range, doc, ...}] (``droptort optimizers NAME``)."""
+    """An optimizer's settings table, as ``droptort optimizers NAME`` shows it.
+
+    Parameters
+    ----------
+    name : str
+        A registered optimizer's name (``"ramp-search"``, ``"pagmo:cmaes"``, ...).
+
+    Returns
+    -------
+    list of dict
+        One dict per setting: ``name``, ``type``, ``default``, ``range``, ``doc`` and
+        ``applies`` (when the setting applies; empty: always).
+
+    Raises
+    ------
+    InputError
+        An unknown name, naming the nearest registered one.
+    """
     for s in _core.optimizer_specs():
         if s["name"] == name:
             return s["settings"]
@@ -149,7 +246,14 @@ def _nearest(name: str, names: list) -> str:
 
 
 def default_config() -> dict:
-    """The default search's resolved config (``droptort search --print-config``)."""
+    """The default search's resolved config, as ``droptort search --print-config`` prints it.
+
+    Returns
+    -------
+    dict
+        A droptort.search/1 document with every default filled in: the config of
+        ``search()`` without arguments.
+    """
     return json.loads(_core.resolve_config("{}"))
 
 
@@ -258,7 +362,7 @@ def search(medium: Optional[Medium] = None, *, optimizer=None, objective: Option
         The start layout (default: the embedded default medium, as the CLI's).
     optimizer : str or object, optional
         A registered optimizer's name (``optimizers()``; default: the ramp search), or a Python
-        object with a ``run(evaluator, seed)`` method (see :doc:`the Python guide </python>`),
+        object with a ``run(evaluator, seed)`` method (see :doc:`the tutorial </tutorial>`),
         optionally ``name`` and ``settings()``; it runs under droptort's evaluator with its
         budget, trace, checkpoint and held-out report.
     objective, starts, jitter, inlet_starts : optional
@@ -387,6 +491,7 @@ class Problem:
 
     @property
     def dimension(self) -> int:
+        """The number of coordinates (twice the number of grains, or an encoding's parameters)."""
         return int(self.lower.size)
 
     @property
@@ -395,16 +500,34 @@ class Problem:
         return self._p.count
 
     def __call__(self, x) -> float:
-        """The fitness of one candidate (NaN past max_evaluations)."""
+        """The fitness of one candidate (NaN past ``max_evaluations``)."""
         return float(self._p.batch(np.asarray(x, dtype=np.float64).reshape(1, -1))[0])
 
     def batch(self, xs) -> np.ndarray:
-        """The fitness of each row of xs (shape (n, dimension)), evaluated in parallel."""
+        """The fitness of each row of ``xs``, evaluated in parallel with the GIL released.
+
+        Parameters
+        ----------
+        xs : array_like
+            Candidates, shape (n, dimension) (one candidate may be 1-d).
+
+        Returns
+        -------
+        numpy.ndarray
+            n fitness values, NaN for candidates past ``max_evaluations``.
+        """
         return self._p.batch(np.atleast_2d(np.asarray(xs, dtype=np.float64)))
 
     def evaluate(self, x) -> Optional[dict]:
-        """One candidate's whole evaluation: value, fitness, feasible, status, tortuosity,
-        porosity, stuck_fraction, steps, touched_grains (None past max_evaluations)."""
+        """One candidate's whole evaluation.
+
+        Returns
+        -------
+        dict or None
+            ``value``, ``fitness``, ``feasible``, ``status``, ``tortuosity``, ``porosity``,
+            ``violation``, ``stuck_fraction``, ``failed``, ``steps``, ``touched_grains``; None
+            past ``max_evaluations``.
+        """
         return self._p.evaluate(np.asarray(x, dtype=np.float64))
 
     @property
@@ -414,7 +537,7 @@ class Problem:
 
     @property
     def best(self) -> Optional[tuple]:
-        """(x, evaluation, index) of the best feasible evaluation so far, or None."""
+        """``(x, evaluation, index)`` of the best feasible evaluation so far, or None."""
         return self._p.best()
 
     def medium(self, x) -> Medium:
@@ -422,7 +545,22 @@ class Problem:
         return Medium.from_json(self._p.medium_of(np.asarray(x, dtype=np.float64)))
 
     def held_out(self, x=None, *, starts: int = 50, seed: Optional[int] = None) -> HeldOut:
-        """The held-out report of x (default: the best so far) on fresh starts, as a search's."""
+        """The held-out report of a candidate on fresh starts, as a search's.
+
+        Parameters
+        ----------
+        x : array_like, optional
+            The candidate (default: the best so far).
+        starts : int
+            Fresh starts per level.
+        seed : int, optional
+            The held-out starts' seed (default: the problem's).
+
+        Returns
+        -------
+        HeldOut
+            The report, its levels by name.
+        """
         if x is None:
             if self.best is None:
                 raise _input_error("x", "no feasible evaluation yet: give a candidate")
@@ -456,8 +594,18 @@ def _trace_from_csv(path: str) -> dict:
 
 
 def load_result(out: str) -> SearchResult:
-    """The result a search folder holds (best.json and trace.csv, as ``search(out=...)`` or
-    ``droptort search --out`` wrote them)."""
+    """The result a search folder holds, as ``search(out=...)`` or ``droptort search --out`` wrote it.
+
+    Parameters
+    ----------
+    out : str
+        The folder (its ``best.json``, and ``trace.csv`` and ``config.json`` when present).
+
+    Returns
+    -------
+    SearchResult
+        The result, as :func:`search` returns it.
+    """
     with open(os.path.join(out, "best.json")) as f:
         best = json.load(f)
     trace_path = os.path.join(out, "trace.csv")

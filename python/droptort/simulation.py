@@ -16,7 +16,34 @@ STATUS_NAMES = np.array(["exited", "stuck", "failed"])  # droptort::Status, in i
 
 @dataclass
 class SimResult:
-    """Droplets through one medium, one entry per start (arrays in the order of x0)."""
+    """Droplets through one medium, one entry per start (arrays in the order of ``x0``).
+
+    Attributes
+    ----------
+    x0 : numpy.ndarray
+        The start x of each droplet.
+    tortuosity : numpy.ndarray
+        T (Eq. 1).
+    status : numpy.ndarray
+        ``"exited"``, ``"stuck"`` or ``"failed"``.
+    status_code : numpy.ndarray
+        0 exited, 1 stuck, 2 failed.
+    steps, sim_time, path_length, pressure_clamps : numpy.ndarray
+        Time steps taken, simulated time, path length inside the medium, and steps whose
+        pressure used the area clamp.
+    touched : list
+        Per droplet, the grains it touched (ascending int32 indices).
+    reason : list
+        Per droplet, why it stuck or failed (``""`` when it exited).
+    porosity : float
+        The medium's measured porosity.
+    paths : list or None
+        With ``record_path``: per droplet an (n, 3) array of t, x, y (x unwrapped).
+    rings : list or None
+        With ``record_path``: per droplet its final ring, an (np, 2) array.
+    kernel_seconds : float
+        Wall time inside the C++ ``simulate_droplets`` (the rest is the binding's overhead).
+    """
     x0: np.ndarray
     tortuosity: np.ndarray      # T (Eq. 1)
     status: np.ndarray          # "exited" | "stuck" | "failed"
@@ -37,6 +64,7 @@ class SimResult:
 
     @property
     def exited(self) -> np.ndarray:
+        """A boolean array: which droplets exited."""
         return self.status_code == 0
 
     def mean_tortuosity(self) -> float:
@@ -46,13 +74,36 @@ class SimResult:
 
 def simulate(medium: Medium, x0=None, params=None, *, record_path: bool = False, threads: Optional[int] = None,
              progress: bool | Callable[[int, int], Any] = False, chunk: Optional[int] = None) -> SimResult:
-    """Droplets from the starts ``x0`` (array; default the middle, W/2) at rest at the default
-    start height, through the batch kernel (simulate_droplets: the scalar kernel's bits, any
-    thread count). ``params``: a dict of simulation parameters (missing fields keep their
-    defaults). ``record_path`` adds each droplet's centre-of-mass path and final ring (these
-    droplets run the scalar kernel, which records). ``progress``: True for a bar, or a
-    callable(done, total) called between chunks of ``chunk`` droplets; Ctrl-C is seen there
-    too and raises KeyboardInterrupt."""
+    """Droplets through a medium, as ``droptort simulate`` runs them.
+
+    Each droplet starts at rest at the default start height above the medium and runs on the
+    batch kernel (``simulate_droplets``: the scalar kernel's bits, for any thread count).
+
+    Parameters
+    ----------
+    medium : Medium
+        The medium.
+    x0 : array_like, optional
+        The start x of each droplet (default: one droplet at the middle, W/2).
+    params : dict, optional
+        Simulation parameters; missing fields keep their defaults
+        (:func:`~droptort.medium.default_params`).
+    record_path : bool
+        Keep each droplet's centre-of-mass path and final ring (these droplets run the scalar
+        kernel, which records; the same bits).
+    threads : int, optional
+        Worker threads (default: all cores).
+    progress : bool or callable
+        True for a progress bar, or ``callable(done, total)`` called between chunks of
+        ``chunk`` droplets. Ctrl-C is seen there too and raises ``KeyboardInterrupt``.
+    chunk : int, optional
+        Droplets per chunk between progress calls.
+
+    Returns
+    -------
+    SimResult
+        One entry per start, in the order of ``x0``.
+    """
     if not isinstance(medium, Medium):
         raise _input_error("medium", "must be a droptort.Medium")
     xs = np.array([0.5 * medium.width]) if x0 is None else _as_1d("x0", x0)
