@@ -1,7 +1,9 @@
 """docs/generate_reference.py: the reference pages of the documentation, generated from the
-listing `droptort reference --json` prints (here the committed sample, tests/python/fixtures/
-reference_sample.json, until the executable prints one). Every flag and every optimizer setting
-of the listing must reach the pages, each in its own command's or optimizer's section."""
+listing `droptort reference --json` prints (the executable's, or the committed sample
+tests/python/fixtures/reference_sample.json). Every flag of every command and every setting of
+every optimizer in the listing must reach the pages, each in its own command's or optimizer's
+section: in the generated Markdown, and in the HTML Sphinx builds of it (a build of the generated
+pages alone, and the site's own build/docs/html when it was made from the same executable)."""
 import json
 import os
 import stat
@@ -189,3 +191,104 @@ def test_the_executables_own_listing_reaches_the_pages_when_it_prints_one(tmp_pa
     monkeypatch.setenv("DROPTORT_EXE", EXE)
     assert gen.main(["--out", str(tmp_path)]) == 0
     assert missing(json.loads(p.stdout), generated(tmp_path)) == []
+
+
+def html_sections(text):
+    """{section id: its HTML} of a built page's innermost sections (the generated pages' level 2)."""
+    import re
+    out = {}
+    for m in re.finditer(r'<section id="([^"]+)">', text):
+        end = text.find("</section>", m.end())
+        nxt = text.find("<section id=", m.end())
+        if nxt != -1 and nxt < end:
+            continue  # an outer section: its inner ones are taken on their own
+        out[m.group(1)] = text[m.end():end]
+    return out
+
+
+def html_missing(listing, folder):
+    """Every flag and setting of `listing` that the built reference pages in `folder` lack."""
+    import html
+    from docutils.nodes import make_id
+
+    def page(name):
+        path = os.path.join(folder, name)
+        return html_sections(open(path).read()) if os.path.exists(path) else {}
+
+    def has(section, word):
+        return section is not None and f'<span class="pre">{html.escape(word, quote=False)}</span>' in section
+
+    lost = []
+    cli = page("cli.html")
+    for o in listing["global_options"]:
+        if not has(cli.get("global-flags"), o["flag"]):
+            lost.append(f"global flag {o['flag']}")
+    for c in listing["commands"]:
+        section = cli.get(make_id(f"droptort {c['name']}"))
+        if section is None:
+            lost.append(f"command {c['name']}")
+            continue
+        lost += [f"flag {c['name']} {o['flag']}" for o in c["options"] if not has(section, o["flag"])]
+    for o in listing["optimizers"]:
+        section = page(gen.family_slug(o["family"]) + ".html").get(make_id(o["name"]))
+        if section is None:
+            lost.append(f"optimizer {o['name']}")
+            continue
+        lost += [f"setting {o['name']}.{s['name']}" for s in o["settings"] if not has(section, s["name"])]
+    return lost
+
+
+def executable_listing():
+    """The listing of the conftest's executable, or a skip when it prints none."""
+    import subprocess
+    from conftest import EXE
+    if not os.access(EXE, os.X_OK):
+        pytest.skip(f"no executable {EXE}")
+    p = subprocess.run([EXE, "reference", "--json"], capture_output=True, text=True)
+    if p.returncode != 0:
+        pytest.skip("this droptort does not print `reference --json`")
+    return EXE, json.loads(p.stdout)
+
+
+def test_every_flag_and_setting_of_the_executable_reaches_the_built_pages(tmp_path, monkeypatch):
+    """The generated pages built by Sphinx (myst-parser) on their own: every command's flags and
+    every optimizer's settings are in the HTML of their own section."""
+    import subprocess
+    exe, listing = executable_listing()
+    pytest.importorskip("sphinx")
+    pytest.importorskip("myst_parser")
+    src = tmp_path / "src"
+    monkeypatch.setenv("DROPTORT_EXE", exe)
+    assert gen.main(["--out", str(src / "reference")]) == 0
+    (src / "conf.py").write_text('extensions = ["myst_parser"]\nsource_suffix = {".md": "markdown"}\n'
+                                 'myst_heading_anchors = 3\nroot_doc = "reference/index"\n')
+    p = subprocess.run([sys.executable, "-m", "sphinx", "-q", "-b", "html", str(src), str(tmp_path / "html")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert html_missing(listing, str(tmp_path / "html" / "reference")) == []
+
+
+def test_the_check_of_the_built_pages_catches_a_lost_flag_or_setting(tmp_path):
+    listing = sample()
+    folder = tmp_path / "reference"
+    folder.mkdir()
+    (folder / "cli.html").write_text(
+        '<section id="global-flags"><span class="pre">--threads</span><span class="pre">--quiet</span>'
+        '<span class="pre">--version</span></section>'
+        + "".join(f'<section id="droptort-{c["name"]}">'
+                  + "".join(f'<span class="pre">{o["flag"]}</span>' for o in c["options"] if o["flag"] != "--time")
+                  + "</section>" for c in listing["commands"]))
+    assert html_missing(listing, str(folder))[:1] == ["flag search --time"]
+    assert all(m.startswith(("flag search --time", "optimizer ")) for m in html_missing(listing, str(folder)))
+
+
+def test_the_sites_own_build_has_every_flag_and_setting_when_it_was_built_from_this_executable():
+    """build/docs/html (scripts/docs.sh), when present and generated from this executable."""
+    exe, listing = executable_listing()
+    folder = os.path.join(ROOT, "build", "docs", "html", "reference")
+    if not os.path.exists(os.path.join(folder, "cli.html")):
+        pytest.skip("no build/docs/html: scripts/docs.sh has not run")
+    v = str(listing["version"])
+    if "of " + (v if v.startswith("droptort") else "droptort " + v) not in open(os.path.join(folder, "cli.html")).read():
+        pytest.skip("build/docs/html was generated from another listing")
+    assert html_missing(listing, folder) == []
