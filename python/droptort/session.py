@@ -140,8 +140,9 @@ class SearchResult:
     best : dict
         The whole ``best.json``.
     trace : dict
-        The trace, one numpy array per field of the evaluation record (``trace.csv``'s columns
-        and more).
+        The trace, one numpy array per field of the evaluation record but ``replayed``
+        (``trace.csv``'s columns and the checkpoint's other fields); from :func:`load_result`,
+        ``trace.csv``'s columns.
     out : str or None
         The search's folder, when one was given.
     config : dict
