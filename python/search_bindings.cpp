@@ -496,7 +496,11 @@ void bind_search(py::module_& m) {
         },
         py::arg("threads"));
 
-    py::class_<PyEvaluator, std::shared_ptr<PyEvaluator>>(m, "Evaluator")
+    py::class_<PyEvaluator, std::shared_ptr<PyEvaluator>>(
+        m, "Evaluator",
+        "droptort's evaluator as a Python optimizer's run(evaluator, seed) receives it: evaluate(X) a batch (rows are "
+        "candidates; evaluated in parallel, GIL released; None past the budget), evaluate_start(), stopped, remaining, "
+        "count, seconds, best, space (lower, upper, start, periodic, grain, axis). Valid while run() runs.")
         .def("evaluate", &PyEvaluator::evaluate, py::arg("x"))
         .def("evaluate_start", &PyEvaluator::evaluate_start)
         .def_property_readonly("stopped", [](const PyEvaluator& e) { return e.ev().stopped(); })
@@ -506,7 +510,8 @@ void bind_search(py::module_& m) {
         .def_property_readonly("best", &PyEvaluator::best)
         .def_property_readonly("space", [](const PyEvaluator& e) { return space_dict(e.ev().space()); });
 
-    py::class_<PySession>(m, "Session")
+    py::class_<PySession>(m, "Session",
+                          "A search session of the library (use droptort.search): config and medium in, outcome out.")
         .def(py::init<const std::string&, const std::string&, py::object, const std::string&, bool>(),
              py::arg("config_json"), py::arg("medium_json"), py::arg("optimizer"), py::arg("out"), py::arg("resume"))
         .def("run", &PySession::run, py::arg("callback"), py::arg("poll_seconds"))
@@ -515,7 +520,9 @@ void bind_search(py::module_& m) {
         .def("config_json", &PySession::config_json)
         .def("space", &PySession::space);
 
-    py::class_<PyProblem>(m, "Problem")
+    py::class_<PyProblem>(m, "Problem",
+                          "droptort's objective for outside optimizers (use droptort.Problem): batch(X), evaluate(x), trace, "
+                          "best; counted and traced by droptort's evaluator.")
         .def(py::init<const std::string&, const std::string&, long>(), py::arg("config_json"), py::arg("medium_json"),
              py::arg("max_evaluations"))
         .def("batch", &PyProblem::batch, py::arg("x"))

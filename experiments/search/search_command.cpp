@@ -157,7 +157,10 @@ SearchConfig resolve_config(const SearchFlags& f, const fs::path& out) {
     try {
         resolve_optimizer_settings(c);
     } catch (const InputError& e) {
-        throw e.field() == "optimizer" && !f.optimizer.empty() ? e.renamed("--optimizer") : e;
+        if (e.field() == "optimizer" && !f.optimizer.empty()) throw e.renamed("--optimizer");
+        // Settings from a file are named with the file, as config_from_flags names its fields.
+        if (!f.config.empty() && !f.resume && e.field().rfind("optimizer", 0) == 0) throw e.renamed(f.config + ": " + e.field());
+        throw;
     }
     return c;
 }

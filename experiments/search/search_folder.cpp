@@ -114,8 +114,8 @@ void write_pictures(const fs::path& out, const SearchSession& s, const SearchOut
         std::snprintf(held + std::strlen(held), sizeof held - std::strlen(held), "%s%.4f across the inlet (stuck %.0f%%)",
                       headline ? ", " : "held-out mean T ", inlet->mean, 100.0 * inlet->stuck_fraction);
     std::snprintf(legend, sizeof legend,
-                  "thick: the middle start; thin: %zu held-out starts at eps %.0e, %zu across the inlet; blue: exited, "
-                  "red: stuck; green dots: the starts; black ring: the droplet at the end",
+                  "thick: the middle start; thin: %zu held-out starts at eps %.0e, %zu across the inlet\n"
+                  "blue: exited, red: stuck; green dots: the starts; black ring: the droplet at the end",
                   eps_xs.size(), headline ? headline->epsilon : 0.0, inlet_xs.size());
     RenderOptions ro;
     ro.title = title;

@@ -83,6 +83,10 @@ def draw(medium: Medium, result: Optional[SimResult] = None, *, ax=None, title: 
                 ring = result.rings[k]
                 rx = ring[:, 0] - (W * np.floor(path[-1, 1] / W) if medium.periodic_x else 0.0)
                 ax.fill(rx, ring[:, 1], facecolor="none", edgecolor=(0.1, 0.1, 0.1), linewidth=1.0, zorder=3)
+        # The starts, green, at the start height of the first point of each path.
+        starts = np.array([[p[0, 1] % W if medium.periodic_x else p[0, 1], p[0, 2]] for p in result.paths if len(p)])
+        if starts.size:
+            ax.scatter(starts[:, 0], starts[:, 1], s=12, color=(0.1, 0.6, 0.2), zorder=4)
     ax.set_xlim(0, W)
     ax.set_ylim(-0.1 * H, 1.15 * H)
     ax.set_aspect("equal")
