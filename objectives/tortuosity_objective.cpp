@@ -78,9 +78,10 @@ ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const st
                                                bool written_by_droptort) {
     nlohmann::json settings = j;
     if (settings.is_object()) settings.erase("start_porosity");  // best.json's note, recomputed
-    if (written_by_droptort && settings.is_object() && settings.value("kind", "robust") == "robust" &&
-        !settings.contains("inlet_starts"))
-        settings["inlet_starts"] = 0;
+    if (written_by_droptort && settings.is_object() && settings.value("kind", "robust") == "robust") {
+        if (!settings.contains("inlet_starts")) settings["inlet_starts"] = 0;
+        if (!settings.contains("middle")) settings["middle"] = false;
+    }
     return objective_settings_table().parse(settings, path, ObjectiveSettings{}, nullptr, written_by_droptort);
 }
 

@@ -23,7 +23,7 @@ struct ObjectiveSettings {
     int starts = 16;                ///< K, robust only
     double jitter = 1e-3;           ///< ε, robust only
     std::vector<double> offsets;    ///< u_k in [-1, 1]; empty: drawn from the seed
-    bool middle = false;            ///< drawn offsets: u_0 = 0, the first start the exact middle
+    bool middle = true;             ///< drawn offsets: u_0 = 0, the first start the exact middle
     int inlet_starts = 16;          ///< M, robust only: starts across the width after the K above
     std::vector<double> inlet_offsets;  ///< v_k in [0, 1); empty: drawn from the seed
     double stuck_value = 0.0;       ///< T a stuck start contributes to the mean
@@ -47,7 +47,8 @@ nlohmann::json objective_settings_to_json(const ObjectiveSettings& s);
 /// Its inverse, strict (a "start_porosity", which best.json writes for information, is skipped).
 /// 'written_by_droptort': settings droptort saved itself (best.json, a search's config.json),
 /// where older versions wrote the robust settings for the single objective too (read and
-/// unused there) and left out inlet_starts when it was 0 (its default then).
+/// unused there), left out inlet_starts when it was 0 and had no middle start (the defaults
+/// then).
 ObjectiveSettings objective_settings_from_json(const nlohmann::json& j, const std::string& path,
                                                bool written_by_droptort = false);
 

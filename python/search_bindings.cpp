@@ -426,34 +426,11 @@ private:
 
 void bind_search(py::module_& m) {
     m.def("optimizer_specs", [] {
-        py::list out;
-        for (const OptimizerSpec& s : optimizer_specs()) {
-            py::dict d;
-            d["name"] = s.name;
-            d["family"] = s.family;
-            d["summary"] = s.summary;
-            d["description"] = s.description;
-            d["reference"] = s.reference;
-            nlohmann::json settings = nlohmann::json::array();
-            for (const SettingInfo& i : s.settings()) settings.push_back(setting_info_to_json(i));
-            d["settings"] = json_to_py(settings);
-            out.append(d);
-        }
-        return out;
+        nlohmann::json a = nlohmann::json::array();
+        for (const OptimizerSpec& s : optimizer_specs()) a.push_back(optimizer_spec_to_json(s));
+        return json_to_py(a);
     });
-    m.def("record_fields", [] {
-        py::list out;
-        for (const RecordField& f : record_fields()) {
-            py::dict d;
-            d["name"] = f.name;
-            d["key"] = f.key;
-            d["type"] = f.type;
-            d["csv"] = f.csv;
-            d["doc"] = f.doc;
-            out.append(d);
-        }
-        return out;
-    });
+    m.def("record_fields", [] { return json_to_py(record_fields_to_json()); });
     m.def(
         "resolve_config",
         [](const std::string& config_json) {

@@ -168,4 +168,11 @@ const std::vector<RecordField>& record_fields() {
     return v;
 }
 
+nlohmann::json record_fields_to_json() {
+    nlohmann::json a = nlohmann::json::array();
+    for (const RecordField& f : record_fields())
+        a.push_back({{"name", f.name}, {"json", f.key}, {"type", f.type}, {"csv", f.csv}, {"doc", f.doc}});
+    return a;
+}
+
 }  // namespace droptort

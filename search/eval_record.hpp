@@ -50,5 +50,7 @@ struct RecordField {
     std::string doc;
 };
 const std::vector<RecordField>& record_fields();
+// The list as the reference gives it: [{name, json, type, csv, doc}].
+nlohmann::json record_fields_to_json();
 
 }  // namespace droptort

@@ -64,6 +64,17 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name, const nlohman
     return optimizer_spec(name).make(settings, path);
 }
 
+nlohmann::json optimizer_spec_to_json(const OptimizerSpec& s) {
+    nlohmann::json settings = nlohmann::json::array();
+    for (const SettingInfo& i : s.settings()) settings.push_back(setting_info_to_json(i));
+    return {{"name", s.name},
+            {"family", s.family},
+            {"summary", s.summary},
+            {"description", s.description},
+            {"reference", s.reference},
+            {"settings", settings}};
+}
+
 void register_optimizer(OptimizerSpec spec) {
     if (spec.name.empty() || !spec.make) throw InputError("optimizer", "a plug-in needs a name and a make function");
     if (!spec.settings) spec.settings = [] { return std::vector<SettingInfo>{}; };

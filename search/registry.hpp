@@ -38,7 +38,9 @@ OptimizerSpec optimizer_spec(const std::string& name);
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name,
                                           const nlohmann::json& settings = nlohmann::json::object(),
                                           const std::string& path = "optimizer_settings");
-/// Adds a plug-in under spec.name (InputError if the name is taken). Thread-safe.
+/// A spec as the reference lists it: name, family, summary, description, reference, settings.
+nlohmann::json optimizer_spec_to_json(const OptimizerSpec& spec);
+// Adds a plug-in under spec.name (InputError if the name is taken). Thread-safe.
 void register_optimizer(OptimizerSpec spec);
 
 /// The spec of an optimizer class whose settings struct has a table: make() parses with it.

@@ -36,12 +36,6 @@ namespace {
 
 inline constexpr const char* kAtlasCheckpointSchema = "droptort.atlas-checkpoint/1";
 
-void write_file(const fs::path& p, const std::string& text) {
-    PendingFile f(p);
-    f.write(text);
-    f.commit();
-}
-
 struct AtlasFlags {
     std::string config, out;
     bool resume = false;

@@ -21,15 +21,6 @@ nlohmann::json settings_json(const std::vector<SettingInfo>& settings) {
     return a;
 }
 
-nlohmann::json spec_json(const OptimizerSpec& s) {
-    return {{"name", s.name},
-            {"family", s.family},
-            {"summary", s.summary},
-            {"description", s.description},
-            {"reference", s.reference},
-            {"settings", settings_json(s.settings())}};
-}
-
 std::string default_text(const nlohmann::json& v) {
     if (v.is_string()) return v.get<std::string>();
     if (v.is_array() && v.empty()) return "(drawn)";
@@ -86,14 +77,14 @@ Command add_optimizers_command(CLI::App& app, const GlobalOptions&) {
     return [name, json] {
         if (!name->empty()) {
             const OptimizerSpec s = optimizer_spec(*name);
-            if (*json) std::printf("%s\n", spec_json(s).dump(1).c_str());
+            if (*json) std::printf("%s\n", optimizer_spec_to_json(s).dump(1).c_str());
             else print_spec(s);
             return 0;
         }
         const auto specs = optimizer_specs();
         if (*json) {
             nlohmann::json a = nlohmann::json::array();
-            for (const OptimizerSpec& s : specs) a.push_back(spec_json(s));
+            for (const OptimizerSpec& s : specs) a.push_back(optimizer_spec_to_json(s));
             std::printf("%s\n", a.dump(1).c_str());
             return 0;
         }
@@ -114,16 +105,13 @@ Command add_reference_command(CLI::App& app, const GlobalOptions&) {
         for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
             commands.push_back({{"name", sub->get_name()}, {"doc", sub->get_description()}, {"options", options_json(sub)}});
         nlohmann::json optimizers = nlohmann::json::array();
-        for (const OptimizerSpec& s : optimizer_specs()) optimizers.push_back(spec_json(s));
-        nlohmann::json fields = nlohmann::json::array();
-        for (const RecordField& f : record_fields())
-            fields.push_back({{"name", f.name}, {"json", f.key}, {"type", f.type}, {"csv", f.csv}, {"doc", f.doc}});
+        for (const OptimizerSpec& s : optimizer_specs()) optimizers.push_back(optimizer_spec_to_json(s));
         const nlohmann::json doc = {{"version", version_string()},
                                     {"global_options", options_json(&app)},
                                     {"commands", commands},
                                     {"optimizers", optimizers},
                                     {"objective", {{"settings", settings_json(objective_settings_table().info())}}},
-                                    {"record", {{"fields", fields}}}};
+                                    {"record", {{"fields", record_fields_to_json()}}}};
         std::printf("%s\n", doc.dump(1).c_str());
         return 0;
     };

@@ -32,12 +32,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_file(const fs::path& p, const std::string& text) {
-    PendingFile f(p);
-    f.write(text);
-    f.commit();
-}
-
 struct CompareFlags {
     std::string config, out;
     bool resume = false;

@@ -39,6 +39,12 @@ void PendingFile::commit() {
     committed_ = true;
 }
 
+void write_file(const fs::path& path, const std::string& text) {
+    PendingFile f(path);
+    f.write(text);
+    f.commit();
+}
+
 void prepare_output(const std::string& path, const std::string& flag) {
     if (path.empty()) throw InputError(flag, "needs a file name");
     const fs::path p(path);

@@ -29,6 +29,9 @@ private:
     bool committed_ = false;
 };
 
+// Writes 'text' to 'path' atomically (a PendingFile written and committed at once).
+void write_file(const std::filesystem::path& path, const std::string& text);
+
 // Output destination check before any work: the name must not be a directory and its folder
 // must be creatable (it is created when the file is written). Throws InputError naming the flag.
 void prepare_output(const std::string& path, const std::string& flag);

@@ -36,13 +36,6 @@ namespace {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-void write_file(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    PendingFile f(p);
-    f.write(text);
-    f.commit();
-}
-
 std::string droplets_csv(const SweepConfig& c, const std::vector<MediumOutcome>& outs, double s0) {
     std::ostringstream s;
     s.precision(17);
