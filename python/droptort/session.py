@@ -500,6 +500,12 @@ class Problem:
         """Evaluations made so far."""
         return self._p.count
 
+    @property
+    def evaluator_seconds(self) -> float:
+        """Wall seconds the C++ evaluator spent in this problem's calls (the rest of a call's time
+        is the binding's: converting the arrays, releasing the GIL)."""
+        return self._p.evaluator_seconds
+
     def __call__(self, x) -> float:
         """The fitness of one candidate (NaN past ``max_evaluations``)."""
         return float(self._p.batch(np.asarray(x, dtype=np.float64).reshape(1, -1))[0])
