@@ -226,6 +226,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         }
         const SearchConfig& c = session->config();
         const long replayed = static_cast<long>(replay.size());
+        const double t_begin = replay.empty() ? 0.0 : replay.back().wall;  // the resumed run's clock starts there
         session->resume(std::move(replay));
         session->set_farm(ranks.get());
         session->set_hooks(folder->hooks());
@@ -238,7 +239,6 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
             std::optional<ProgressLine> line;
             if (!global.quiet) line.emplace(ProgressLine::for_stderr());
             const bool unlimited = c.evaluations >= kUnlimitedEvaluations;
-            const double t_begin = session->progress().seconds;
             for (bool last = false; !last;) {  // at least one line, and a final one with the totals
                 for (int i = 0; i < 10 && !done; ++i) {
                     if (interrupted) session->request_stop();
