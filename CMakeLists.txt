@@ -48,12 +48,31 @@ if(DROPTORT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The sanitizer suite spends its run time in the simulation (core, objectives) and its build time
+# in the rest. The debug preset compiles at -O0 (half the compile time of -O1 for the CLI and the
+# tests); these two libraries are optimized there, so that the suite's droplets run at -O1 speed.
+function(droptort_optimize_when_sanitized target)
+  if(DROPTORT_SANITIZE OR DROPTORT_FUZZ)
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
 if(DROPTORT_FUZZ)
   # Coverage instrumentation for every library, so the fuzzers see inside the loaders.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# Precompiled headers for a target's files: nlohmann-json and the standard headers every file
+# includes, plus 'extra' (gtest, CLI11): they are parsed once per target instead of once per file,
+# which is most of the build's time in the libraries and tests. A result's bits do not depend on it.
+option(DROPTORT_PCH "Precompile the common headers of each target" ON)
+function(droptort_precompile target)
+  if(DROPTORT_PCH)
+    target_precompile_headers(${target} PRIVATE <nlohmann/json.hpp> <algorithm> <cmath> <filesystem> <functional>
+                              <map> <memory> <optional> <string> <vector> ${ARGN})
+  endif()
+endfunction()
 
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

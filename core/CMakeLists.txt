@@ -21,7 +21,19 @@ set_source_files_properties(version.cpp PROPERTIES COMPILE_DEFINITIONS
 # every FP operation as possibly trapping). It changes no value: rounding, NaN and signed-zero
 # semantics stay IEEE (that is -ffinite-math-only, -fno-signed-zeros, -fassociative-math,
 # none of which is used), and tests/test_batch_kernel.cpp checks every instruction set's bits.
+# Every library parses nlohmann-json and the standard headers once per target, not once per file
+# (CMakeLists.txt: droptort_precompile); the kernel's files, compiled with their own instruction
+# sets, parse their own.
+droptort_precompile(droptort_core)
+droptort_optimize_when_sanitized(droptort_core)
+set_source_files_properties(batch_kernel_sse2.cpp batch_kernel_avx2.cpp batch_kernel_avx512.cpp
+                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set(batch_kernel_flags -fopenmp-simd -fno-trapping-math)
+# clang at the debug preset's -O1 does not vectorize every '#pragma omp simd' loop and says so per
+# loop: a missed optimisation in a build that is not about speed, not a fault.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  list(APPEND batch_kernel_flags -Wno-pass-failed)
+endif()
 set_source_files_properties(batch_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags}")
 set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags};-mavx2")
 set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS

@@ -19,6 +19,7 @@ add_library(droptort_experiments STATIC
   mpi/candidates_over_ranks.cpp mpi/mpi_session.cpp mpi/work_farm.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
+droptort_precompile(droptort_experiments <CLI/CLI.hpp>)
 if(DROPTORT_MPI)
   target_link_libraries(droptort_experiments PUBLIC MPI::MPI_CXX)
   target_compile_definitions(droptort_experiments PRIVATE DROPTORT_MPI=1)

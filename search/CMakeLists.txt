@@ -8,3 +8,4 @@ add_library(droptort_search STATIC
   random_search.cpp registry.cpp search_config.cpp search_checkpoint.cpp best_file.cpp search_session.cpp
   beam_search.cpp map_elites.cpp path_guided.cpp ramp_search.cpp)
 target_link_libraries(droptort_search PUBLIC droptort_objectives PRIVATE NLopt::nlopt_cxx Pagmo::pagmo)
+droptort_precompile(droptort_search)

@@ -5,6 +5,7 @@ add_executable(droptort_tests
   test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp test_convergence.cpp
   test_presets.cpp test_session.cpp test_atlas.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
+droptort_precompile(droptort_tests <gtest/gtest.h>)
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
   DROPTORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # test_presets reads the committed presets
 add_dependencies(droptort_tests droptort)
