@@ -1,11 +1,17 @@
 #include "core/batch_simulation.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <numbers>
 
 #include "core/droplet_batch.hpp"
@@ -85,143 +91,357 @@ int lanes_for(std::size_t n, int widest) {
     return widest;
 }
 
-struct Context {
-    Context(const SimParams& params, const SimOptions& options) : p(params), opt(options) {}
+SimdIsa resolved_isa(const SimOptions& opt) { return opt.simd == SimdIsa::automatic ? best_simd_isa() : opt.simd; }
+
+// Everything the blocks of one medium share: the parameters in the exact form the scalar
+// kernel computes them, the broadphase arrays they point into, and the kernels. Built once per
+// medium; its arrays must not move, so it is neither copied nor moved.
+struct MediumRun {
+    MediumRun(const Medium& m, const GrainGrid& g, const SimParams& params, const SimOptions& options)
+        : p(params), opt(options), grid(g), entries(opt.broadphase == Broadphase::grid ? g.entries : g.all), pg(m, g) {
+        const SimdIsa isa = resolved_isa(opt);
+        widest = opt.lanes != 0 ? opt.lanes : default_lanes(isa);
+        H = m.domain.height;
+        y0 = opt.start_y != 0.0 ? opt.start_y : start_height(m, p);
+        grains = m.grains.size();
+        BatchKernel (*table)(int) = isa == SimdIsa::avx512 ? batch_kernel_avx512
+                                    : isa == SimdIsa::avx2 ? batch_kernel_avx2
+                                                           : batch_kernel_sse2;
+        kernel8 = table(8);
+        kernel16 = table(16);
+        kernel32 = table(32);
+        max_steps = std::lround(p.max_time / p.dt);
+
+        c.np = p.np;
+        c.passes = p.constraint_passes;
+        c.np_d = static_cast<double>(p.np);
+        c.dt = p.dt;
+        c.h = 0.5 * p.dt / p.point_mass;
+        c.inv_dt = 1.0 / p.dt;
+        c.gx = p.point_mass * p.gravity_x;
+        c.gy = p.point_mass * p.gravity_y;
+        c.ks = p.ks;
+        c.kd = p.kd;
+        c.nRT = p.nRT;
+        c.floor_area = p.area_clamp * std::numbers::pi * p.R0 * p.R0;
+        c.k_pen = p.k_pen;
+        c.H = m.domain.height;
+        c.blowup = p.blowup_area * std::numbers::pi * p.R0 * p.R0;
+        c.stuck_drop = p.stuck_drop;
+        c.stuck_window = p.stuck_window;
+        c.max_steps = static_cast<double>(max_steps);
+        c.sample_interval = static_cast<double>(p.path_sample_interval);
+        c.single_step = !opt.record_path && opt.path_every > 0;
+        c.use_grid = opt.broadphase == Broadphase::grid;
+        c.periodic = grid.periodic;
+        c.W = grid.width;
+        c.inv_w = 1.0 / grid.width;
+        c.y_lo = grid.y_lo;
+        c.y_hi = grid.y_hi;
+        c.inv_cell_w = grid.inv_cell_w;
+        c.inv_cell_h = grid.inv_cell_h;
+        c.nx = grid.nx;
+        c.ny = grid.ny;
+        c.cell_start = grid.cell_start.data();
+        c.n_entries = static_cast<int>(entries.x.size());
+        c.ex = entries.x.data();
+        c.ey = entries.y.data();
+        c.er = entries.r.data();
+        c.er2 = entries.r2.data();
+        c.eg = entries.grain.data();
+        c.n_grains = static_cast<int>(pg.x.size());
+        c.g_x = pg.x.data();
+        c.g_y = pg.y.data();
+        c.g_reach = pg.reach.data();
+        c.g_r2 = pg.r2.data();
+        c.g_reach_max = pg.reach_max;
+        c.nb_eps = pg.eps;
+        c.nb_bound = pg.bound;
+        c.nb_margin = kNeighbourMargin * p.R0;
+    }
+    MediumRun(const MediumRun&) = delete;
+    MediumRun& operator=(const MediumRun&) = delete;
+
+    BatchKernel kernel(int lanes) const { return lanes == 8 ? kernel8 : lanes == 16 ? kernel16 : kernel32; }
+
     const SimParams& p;
     const SimOptions& opt;
-    double H = 1.0, y0 = 0.0;
-    std::size_t grains = 0;
+    const GrainGrid& grid;
+    EntryArrays entries;
+    PrefilterGrains pg;
     BatchConstants c;
     BatchKernel kernel8 = nullptr, kernel16 = nullptr, kernel32 = nullptr;
-    BatchKernel kernel(int lanes) const {
-        return lanes == 8 ? kernel8 : lanes == 16 ? kernel16 : kernel32;
-    }
+    int widest = 32;
+    double H = 1.0, y0 = 0.0;
+    std::size_t grains = 0;
+    long max_steps = 0;  // lround(max_time / dt): the real time cap
 };
 
-// One block: the starts x0s[which[0]], x0s[which[1]], ..., results to out[which[k]]. Lanes
-// take the block's starts in order as earlier droplets stop; when none are left and at most
-// half the lanes are live, the live ones move to a narrower block. A droplet's bits do not
-// depend on its lane or its neighbours.
-void run_block(const Context& ctx, std::span<const double> x0s, std::span<const std::size_t> which,
-               DropletResult* out, int widest) {
-    const SimParams& p = ctx.p;
-    const std::size_t n = which.size(), stride = ctx.grains + 1;
-    int L = lanes_for(n, widest);
-    DropletBatch batch(p.np, L);
-    init_neighbour_lists(batch.lanes_view());
-    // touched rows: one per lane of the first (widest) block, plus one for idle lanes
-    const int idle_row = L;
-    std::vector<std::uint8_t> touched((static_cast<std::size_t>(L) + 1) * stride, 0);
-    std::vector<int> row(static_cast<std::size_t>(L)), row_offset(static_cast<std::size_t>(L));
-    std::vector<std::size_t> start(static_cast<std::size_t>(L), 0);
-    std::vector<int> stopped;
-    // The compact path of each lane's droplet (SimOptions::path_every), as simulate_droplet's.
-    const int every = ctx.opt.record_path ? 0 : ctx.opt.path_every;
-    std::vector<std::vector<PathPoint>> lane_path(every > 0 ? static_cast<std::size_t>(L) : 0);
-    std::size_t next = 0;
-    int live = 0;
+// Where a block's droplets come from and where their results go.
+class StartSource {
+public:
+    virtual ~StartSource() = default;
+    // The next start not yet taken (its index into the source's x0s), if any.
+    virtual bool take(std::size_t& k) = 0;
+    virtual bool exhausted() const = 0;
+    virtual double x0(std::size_t k) const = 0;
+    // Start k's droplet ended after 'steps' steps with this result.
+    virtual void ended(std::size_t k, DropletResult&& r) = 0;
+    // -1, or the step from which the droplets still running are not needed any more
+    // (DropletGroupResult::decided_at so far): a lane that reaches it is dropped.
+    virtual long cut() const { return -1; }
+};
 
-    auto load = [&](int lane, int r) {
-        const std::size_t k = next++;
-        Droplet d = make_droplet(p, x0s[which[k]], ctx.y0);
+class Block;
+
+// What a pooled run counts (DropletPoolStats), from every thread.
+struct PoolCounters {
+    std::atomic<long> splits{0}, cut{0}, lane_steps{0}, droplet_steps{0};
+};
+
+// Lets a block hand half of its droplets to an idle thread (pooled runs only).
+class Splitter {
+public:
+    virtual ~Splitter() = default;
+    virtual bool wanted() const = 0;
+    virtual void spawn(std::shared_ptr<Block> b, StartSource& src) = 0;
+    virtual PoolCounters& counters() = 0;
+};
+
+// One block of lanes of one medium: its droplets side by side, refilled from its source as
+// earlier ones stop; when the source has no starts left and at most half the lanes are live,
+// the live ones move to a narrower block. A droplet's bits do not depend on its lane, its
+// neighbours, its block or when it started, so blocks may be refilled, narrowed and split in
+// any order without changing a result.
+class Block {
+public:
+    Block(const MediumRun& mr, int lanes)
+        : mr_(mr), L_(lanes), batch_(mr.p.np, lanes), stride_(mr.grains + 1),
+          touched_((static_cast<std::size_t>(lanes) + 1) * stride_, 0), row_(lanes), row_offset_(lanes),
+          start_(lanes, 0), every_(mr.opt.record_path ? 0 : mr.opt.path_every),
+          lane_path_(every_ > 0 ? lanes : 0) {
+        init_neighbour_lists(batch_.lanes_view());
+        for (int lane = 0; lane < L_; ++lane) row_[lane] = idle_row();
+    }
+
+    // Every lane takes a start of 'src' while it has some; the others idle.
+    void fill(StartSource& src) {
+        for (int lane = 0; lane < L_; ++lane) {
+            std::size_t k;
+            if (src.take(k)) {
+                load(src, lane, lane, k);
+                ++live_;
+            }
+        }
+        for (int lane = 0; lane < L_; ++lane)
+            if (!batch_.live(lane) && live_ > 0) idle(lane, first_live());
+    }
+
+    int live() const { return live_; }
+
+    // Runs until every droplet of the block has ended (or was cut), refilling from 'src'.
+    void run(StartSource& src, Splitter* splitter) {
+        std::vector<int> freed;
+        while (live_ > 0) {
+            BatchLanes& v = batch_.lanes_view();
+            for (int lane = 0; lane < L_; ++lane) row_offset_[lane] = row_[lane] * static_cast<int>(stride_);
+            v.touched = touched_.data();
+            v.touched_row = row_offset_.data();
+            // A cut before the time cap is the kernel's time cap for this call: every lane then
+            // stops at the cut at the latest, with its bits up to there unchanged (the cap only
+            // sets the stop code, and only where no other stop applies).
+            const long cut = src.cut();
+            BatchConstants c = mr_.c;
+            if (cut >= 0 && cut < mr_.max_steps) c.max_steps = static_cast<double>(cut);
+            const long steps = mr_.kernel(L_)(c, v);
+            if (splitter) {
+                PoolCounters& n = splitter->counters();
+                n.lane_steps.fetch_add(steps * L_, std::memory_order_relaxed);
+                n.droplet_steps.fetch_add(steps * live_, std::memory_order_relaxed);
+            }
+            freed.clear();
+            for (int lane = 0; lane < L_; ++lane) {
+                if (!batch_.live(lane)) continue;
+                const int code = batch_.stop(lane);
+                const long s = batch_.steps(lane);
+                // simulate_droplet's order: a failed step takes no sample, the others may.
+                if (every_ > 0 && code != static_cast<int>(Stop::non_finite) &&
+                    code != static_cast<int>(Stop::blow_up) && s % every_ == 0)
+                    lane_path_[lane].push_back(
+                        {static_cast<double>(s) * mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane)});
+                if (code == 0) continue;
+                if (!(code == static_cast<int>(Stop::time_cap) && s < mr_.max_steps)) finish(src, lane);
+                else if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
+                freed.push_back(lane);  // ended, or reached the cut (the cap above)
+            }
+            // Droplets past the cut as it is now (ends above may have lowered it) are not needed.
+            const long now = src.cut();
+            if (now >= 0)
+                for (int lane = 0; lane < L_; ++lane)
+                    if (batch_.live(lane) && batch_.stop(lane) == 0 && batch_.steps(lane) >= now) {
+                        freed.push_back(lane);
+                        if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
+                    }
+            for (int lane : freed) {
+                std::size_t k;
+                if (src.take(k)) {
+                    load(src, lane, row_[lane], k);
+                } else {
+                    batch_.set_live(lane, false);
+                    row_[lane] = idle_row();
+                    --live_;
+                }
+            }
+            if (live_ == 0) break;
+            const int some_live = first_live();
+            for (int lane : freed)
+                if (!batch_.live(lane)) idle(lane, some_live);
+            if (!src.exhausted()) continue;
+            if (splitter && live_ >= 2 && splitter->wanted()) {
+                // An idle thread takes the later half of the live droplets.
+                splitter->spawn(split_off(live_ / 2), src);
+                splitter->counters().splits.fetch_add(1, std::memory_order_relaxed);
+            }
+            if (L_ > 8 && live_ <= L_ / 2) narrow();
+        }
+    }
+
+private:
+    int idle_row() const { return static_cast<int>(touched_.size() / stride_) - 1; }
+    int first_live() const {
+        for (int lane = 0; lane < L_; ++lane)
+            if (batch_.live(lane)) return lane;
+        return -1;
+    }
+
+    void load(StartSource& src, int lane, int r, std::size_t k) {
+        const SimParams& p = mr_.p;
+        Droplet d = make_droplet(p, src.x0(k), mr_.y0);
         compute_forces(p, d);
         double cx, cy;
         centre_of_mass(d, cx, cy);
-        batch.load(lane, d, cx, cy);
-        if (every > 0) lane_path[lane] = {{0.0, cx, cy}};
-        start[lane] = k;
-        row[lane] = r;
-        std::memset(touched.data() + static_cast<std::size_t>(r) * stride, 0, stride);
-    };
-    auto idle = [&](DropletBatch& b, int lane, int copy_of) {
-        // An idle lane computes a copy of a live droplet (finite, ordinary numbers) and its
-        // results are ignored; it writes its touched grains to the idle row.
-        b.copy_lane(lane, b, copy_of);
-        b.set_live(lane, false);
-        row[lane] = idle_row;
-    };
-    for (int lane = 0; lane < L; ++lane) {
-        if (next < n) {
-            load(lane, lane);
-            ++live;
-        } else {
-            idle(batch, lane, 0);
-        }
+        batch_.load(lane, d, cx, cy);
+        if (every_ > 0) lane_path_[lane] = {{0.0, cx, cy}};
+        start_[lane] = k;
+        row_[lane] = r;
+        std::memset(touched_.data() + static_cast<std::size_t>(r) * stride_, 0, stride_);
     }
-    while (live > 0) {
-        BatchLanes& v = batch.lanes_view();
-        for (int lane = 0; lane < L; ++lane)
-            row_offset[lane] = row[lane] * static_cast<int>(stride);
-        v.touched = touched.data();
-        v.touched_row = row_offset.data();
-        ctx.kernel(L)(ctx.c, v);
-        int some_live = -1;
-        stopped.clear();
-        for (int lane = 0; lane < L; ++lane) {
-            if (!batch.live(lane)) continue;
-            const int code = batch.stop(lane);
-            const long s = batch.steps(lane);
-            // simulate_droplet's order: a failed step takes no sample, the others may.
-            if (every > 0 && code != static_cast<int>(Stop::non_finite) &&
-                code != static_cast<int>(Stop::blow_up) && s % every == 0)
-                lane_path[lane].push_back({static_cast<double>(s) * p.dt, batch.sample_x(lane), batch.sample_y(lane)});
-            if (code == 0) {
-                some_live = lane;
-                continue;
-            }
-            DropletResult& res = out[which[start[lane]]];
-            res = DropletResult{};
-            res.x0 = x0s[which[start[lane]]];
-            res.reference_area = ctx.opt.reference_area;
-            res.pressure_clamps = batch.clamps(lane);
-            finish_result(res, static_cast<Stop>(batch.stop(lane)), batch.steps(lane),
-                          batch.path(lane), batch.area_min(lane), batch.area_max(lane),
-                          touched.data() + static_cast<std::size_t>(row[lane]) * stride, ctx.grains,
-                          p, ctx.H);
-            if (every > 0) {
-                end_compact_path(lane_path[lane], s, p.dt, batch.sample_x(lane), batch.sample_y(lane));
-                res.path = std::move(lane_path[lane]);
-            }
-            if (next < n) {
-                load(lane, row[lane]);
-                some_live = lane;
-            } else {
-                stopped.push_back(lane);
-                --live;
-            }
-        }
-        if (live == 0) break;
-        for (int lane : stopped) idle(batch, lane, some_live);
-        if (next == n && L > 8 && live <= L / 2) {
-            // Compact the live droplets into the narrowest block that holds them.
-            const int narrow = lanes_for(static_cast<std::size_t>(live), L);
-            DropletBatch nb(p.np, narrow);
-            init_neighbour_lists(nb.lanes_view());
-            std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row);
-            std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
-            std::vector<std::vector<PathPoint>> npath(every > 0 ? static_cast<std::size_t>(narrow) : 0);
-            int k = 0;
-            for (int lane = 0; lane < L; ++lane) {
-                if (!batch.live(lane)) continue;
-                nb.copy_lane(k, batch, lane);
-                if (every > 0) npath[k] = std::move(lane_path[lane]);
-                nrow[k] = row[lane];
-                nstart[k] = start[lane];
-                ++k;
-            }
-            for (int lane = k; lane < narrow; ++lane) {
-                nb.copy_lane(lane, nb, 0);
-                nb.set_live(lane, false);
-            }
-            batch = std::move(nb);
-            row = std::move(nrow);
-            start = std::move(nstart);
-            lane_path = std::move(npath);
-            row_offset.resize(static_cast<std::size_t>(narrow));
-            L = narrow;
-        }
+
+    // An idle lane computes a copy of a live droplet (finite, ordinary numbers); its results
+    // are ignored and it writes its touched grains to the idle row.
+    void idle(int lane, int copy_of) {
+        batch_.copy_lane(lane, batch_, copy_of);
+        batch_.set_live(lane, false);
+        row_[lane] = idle_row();
     }
-}
+
+    void finish(StartSource& src, int lane) {
+        const std::size_t k = start_[lane];
+        DropletResult res;
+        res.x0 = src.x0(k);
+        res.reference_area = mr_.opt.reference_area;
+        res.pressure_clamps = batch_.clamps(lane);
+        const long s = batch_.steps(lane);
+        finish_result(res, static_cast<Stop>(batch_.stop(lane)), s, batch_.path(lane), batch_.area_min(lane),
+                      batch_.area_max(lane), touched_.data() + static_cast<std::size_t>(row_[lane]) * stride_,
+                      mr_.grains, mr_.p, mr_.H);
+        if (every_ > 0) {
+            end_compact_path(lane_path_[lane], s, mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane));
+            res.path = std::move(lane_path_[lane]);
+        }
+        src.ended(k, std::move(res));
+    }
+
+    // Moves live lane 'from' of this block into lane 'to' of 'b', touched row and path with it.
+    void move_lane(Block& b, int to, int from) {
+        b.batch_.copy_lane(to, batch_, from);
+        if (every_ > 0) b.lane_path_[to] = std::move(lane_path_[from]);
+        b.start_[to] = start_[from];
+        b.row_[to] = to;
+        std::memcpy(b.touched_.data() + static_cast<std::size_t>(to) * stride_,
+                    touched_.data() + static_cast<std::size_t>(row_[from]) * stride_, stride_);
+    }
+
+    // The live droplets into the narrowest block that holds them (their own rows kept).
+    void narrow() {
+        const int narrow = lanes_for(static_cast<std::size_t>(live_), L_);
+        DropletBatch nb(mr_.p.np, narrow);
+        init_neighbour_lists(nb.lanes_view());
+        std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row());
+        std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
+        std::vector<std::vector<PathPoint>> npath(every_ > 0 ? static_cast<std::size_t>(narrow) : 0);
+        int k = 0;
+        for (int lane = 0; lane < L_; ++lane) {
+            if (!batch_.live(lane)) continue;
+            nb.copy_lane(k, batch_, lane);
+            if (every_ > 0) npath[k] = std::move(lane_path_[lane]);
+            nrow[k] = row_[lane];
+            nstart[k] = start_[lane];
+            ++k;
+        }
+        for (int lane = k; lane < narrow; ++lane) {
+            nb.copy_lane(lane, nb, 0);
+            nb.set_live(lane, false);
+        }
+        batch_ = std::move(nb);
+        row_ = std::move(nrow);
+        start_ = std::move(nstart);
+        lane_path_ = std::move(npath);
+        row_offset_.resize(static_cast<std::size_t>(narrow));
+        L_ = narrow;
+    }
+
+    // A new block with the last 'count' live droplets of this one, which idles their lanes.
+    std::shared_ptr<Block> split_off(int count) {
+        auto b = std::make_shared<Block>(mr_, lanes_for(static_cast<std::size_t>(count), L_));
+        std::vector<int> moved;
+        for (int lane = L_ - 1; lane >= 0 && static_cast<int>(moved.size()) < count; --lane)
+            if (batch_.live(lane)) moved.push_back(lane);
+        std::reverse(moved.begin(), moved.end());
+        for (std::size_t j = 0; j < moved.size(); ++j) move_lane(*b, static_cast<int>(j), moved[j]);
+        b->live_ = count;
+        for (int lane = count; lane < b->L_; ++lane) b->idle(lane, 0);
+        live_ -= count;
+        for (int lane : moved) batch_.set_live(lane, false);
+        const int some_live = first_live();
+        for (int lane : moved) idle(lane, some_live);
+        return b;
+    }
+
+    const MediumRun& mr_;
+    int L_;
+    DropletBatch batch_;
+    std::size_t stride_;
+    // touched rows: one per lane of the first (widest) block, plus one for idle lanes (the last)
+    std::vector<std::uint8_t> touched_;
+    std::vector<int> row_, row_offset_;
+    std::vector<std::size_t> start_;
+    // The compact path of each lane's droplet (SimOptions::path_every), as simulate_droplet's.
+    int every_;
+    std::vector<std::vector<PathPoint>> lane_path_;
+    int live_ = 0;
+};
+
+// One block of a simulate_droplets call: its share of the starts, in order.
+class ListSource final : public StartSource {
+public:
+    ListSource(std::span<const double> x0s, std::vector<std::size_t> which, DropletResult* out)
+        : x0s_(x0s), which_(std::move(which)), out_(out) {}
+    bool take(std::size_t& k) override {
+        if (next_ == which_.size()) return false;
+        k = which_[next_++];
+        return true;
+    }
+    bool exhausted() const override { return next_ == which_.size(); }
+    double x0(std::size_t k) const override { return x0s_[k]; }
+    void ended(std::size_t k, DropletResult&& r) override { out_[k] = std::move(r); }
+
+private:
+    std::span<const double> x0s_;
+    std::vector<std::size_t> which_;
+    std::size_t next_ = 0;
+    DropletResult* out_;
+};
 
 }  // namespace
 
@@ -239,83 +459,204 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
                                                    const SimParams& p, std::span<const double> x0s,
                                                    const SimOptions& opt) {
     validate_batch_options(opt);
-    const SimdIsa isa = opt.simd == SimdIsa::automatic ? best_simd_isa() : opt.simd;
-    const int widest = opt.lanes != 0 ? opt.lanes : default_lanes(isa);
-
-    Context ctx(p, opt);
-    ctx.H = m.domain.height;
-    ctx.y0 = opt.start_y != 0.0 ? opt.start_y : start_height(m, p);
-    ctx.grains = m.grains.size();
-    BatchKernel (*table)(int) = isa == SimdIsa::avx512 ? batch_kernel_avx512
-                                : isa == SimdIsa::avx2 ? batch_kernel_avx2
-                                                       : batch_kernel_sse2;
-    ctx.kernel8 = table(8);
-    ctx.kernel16 = table(16);
-    ctx.kernel32 = table(32);
-
-    // The parameters in the exact form the scalar kernel computes them.
-    BatchConstants& c = ctx.c;
-    c.np = p.np;
-    c.passes = p.constraint_passes;
-    c.np_d = static_cast<double>(p.np);
-    c.dt = p.dt;
-    c.h = 0.5 * p.dt / p.point_mass;
-    c.inv_dt = 1.0 / p.dt;
-    c.gx = p.point_mass * p.gravity_x;
-    c.gy = p.point_mass * p.gravity_y;
-    c.ks = p.ks;
-    c.kd = p.kd;
-    c.nRT = p.nRT;
-    c.floor_area = p.area_clamp * std::numbers::pi * p.R0 * p.R0;
-    c.k_pen = p.k_pen;
-    c.H = m.domain.height;
-    c.blowup = p.blowup_area * std::numbers::pi * p.R0 * p.R0;
-    c.stuck_drop = p.stuck_drop;
-    c.stuck_window = p.stuck_window;
-    c.max_steps = static_cast<double>(std::lround(p.max_time / p.dt));
-    c.sample_interval = static_cast<double>(p.path_sample_interval);
-    c.single_step = !opt.record_path && opt.path_every > 0;
-    c.use_grid = opt.broadphase == Broadphase::grid;
-    c.periodic = grid.periodic;
-    c.W = grid.width;
-    c.inv_w = 1.0 / grid.width;
-    c.y_lo = grid.y_lo;
-    c.y_hi = grid.y_hi;
-    c.inv_cell_w = grid.inv_cell_w;
-    c.inv_cell_h = grid.inv_cell_h;
-    c.nx = grid.nx;
-    c.ny = grid.ny;
-    c.cell_start = grid.cell_start.data();
-    const EntryArrays entries(c.use_grid ? grid.entries : grid.all);
-    c.n_entries = static_cast<int>(entries.x.size());
-    c.ex = entries.x.data();
-    c.ey = entries.y.data();
-    c.er = entries.r.data();
-    c.er2 = entries.r2.data();
-    c.eg = entries.grain.data();
-    const PrefilterGrains pg(m, grid);
-    c.n_grains = static_cast<int>(pg.x.size());
-    c.g_x = pg.x.data();
-    c.g_y = pg.y.data();
-    c.g_reach = pg.reach.data();
-    c.g_r2 = pg.r2.data();
-    c.g_reach_max = pg.reach_max;
-    c.nb_eps = pg.eps;
-    c.nb_bound = pg.bound;
-    c.nb_margin = kNeighbourMargin * p.R0;
-
+    const MediumRun mr(m, grid, p, opt);
     std::vector<DropletResult> out(x0s.size());
     const std::size_t n = x0s.size();
-    const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(widest);
+    const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(mr.widest);
     const std::size_t blocks = (n + per_block - 1) / per_block;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t b = r.begin(); b != r.end(); ++b) {
                               std::vector<std::size_t> which;
                               for (std::size_t k = b; k < n; k += blocks) which.push_back(k);
-                              run_block(ctx, x0s, which, out.data(), widest);
+                              const int lanes = lanes_for(which.size(), mr.widest);
+                              ListSource src(x0s, std::move(which), out.data());
+                              Block block(mr, lanes);
+                              block.fill(src);
+                              block.run(src, nullptr);
                           }
                       });
+    return out;
+}
+
+// ---- Pooled groups (simulate_droplet_groups) ----
+
+namespace {
+
+// A group's shared state: its starts, handed out to whichever block asks, its results, and
+// its decision (DropletGroupStop). Blocks of the group on several threads report here.
+class GroupSource final : public StartSource {
+public:
+    GroupSource(const DropletGroup& g, DropletGroupResult& out) : g_(g), out_(out) {
+        const std::size_t n = g.x0s.size();
+        out_.drops.assign(n, DropletResult{});
+        out_.ended.assign(n, 0);
+        out_.decided_at = -1;
+        end_step_.assign(n, -1);
+    }
+    bool take(std::size_t& k) override {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (next_ == g_.x0s.size()) return false;
+        k = next_++;
+        return true;
+    }
+    bool exhausted() const override {
+        std::lock_guard<std::mutex> lock(mu_);
+        return next_ == g_.x0s.size();
+    }
+    double x0(std::size_t k) const override { return g_.x0s[k]; }
+    long cut() const override { return cut_.load(std::memory_order_acquire); }
+    void ended(std::size_t k, DropletResult&& r) override {
+        std::lock_guard<std::mutex> lock(mu_);
+        end_step_[k] = r.steps;
+        out_.drops[k] = std::move(r);
+        if (g_.stop.stuck > 0 || g_.stop.failed) decide();
+    }
+    // After every block has finished: which results stand (all, or those ended by the decision).
+    void close() {
+        const long d = cut_.load();
+        out_.decided_at = d;
+        for (std::size_t k = 0; k < end_step_.size(); ++k) {
+            const bool ended = end_step_[k] >= 0 && (d < 0 || end_step_[k] <= d);
+            out_.ended[k] = ended ? 1 : 0;
+            if (!ended) {
+                const double x0 = g_.x0s[k];
+                out_.drops[k] = DropletResult{};
+                out_.drops[k].x0 = x0;
+            }
+        }
+    }
+
+private:
+    // The decision step: the first step (of the droplets' own counts) by which the droplets
+    // that ended meet the rule. Ends are seen in any order; the step only ever comes down, and
+    // every droplet runs until it ends or reaches it, so it does not depend on the schedule.
+    void decide() {
+        std::vector<std::pair<long, Status>> ends;
+        for (std::size_t k = 0; k < end_step_.size(); ++k)
+            if (end_step_[k] >= 0) ends.push_back({end_step_[k], out_.drops[k].status});
+        std::sort(ends.begin(), ends.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        int stuck = 0, failed = 0;
+        for (std::size_t i = 0; i < ends.size();) {
+            const long s = ends[i].first;
+            for (; i < ends.size() && ends[i].first == s; ++i) {
+                stuck += ends[i].second == Status::stuck;
+                failed += ends[i].second == Status::failed;
+            }
+            if ((g_.stop.failed && failed > 0) || (g_.stop.stuck > 0 && stuck >= g_.stop.stuck)) {
+                const long now = cut_.load();
+                if (now < 0 || s < now) cut_.store(s, std::memory_order_release);
+                return;
+            }
+        }
+    }
+
+    const DropletGroup& g_;
+    DropletGroupResult& out_;
+    mutable std::mutex mu_;
+    std::size_t next_ = 0;
+    std::vector<long> end_step_;
+    std::atomic<long> cut_{-1};
+};
+
+// The threads' share of a pooled run: tasks of every group's blocks, and which are waiting.
+class Pool final : public Splitter {
+public:
+    explicit Pool(int threads) : threads_(threads) {}
+    bool wanted() const override {
+        return pending_.load(std::memory_order_relaxed) == 0 && running_.load(std::memory_order_relaxed) < threads_;
+    }
+    void spawn(std::shared_ptr<Block> b, StartSource& src) override {
+        StartSource* s = &src;
+        run([this, b, s] { b->run(*s, this); });
+    }
+    template <class F>
+    void run(F f) {
+        pending_.fetch_add(1);
+        tasks_->run([this, f] {
+            pending_.fetch_sub(1);
+            running_.fetch_add(1);
+            struct Done {
+                std::atomic<int>& r;
+                ~Done() { r.fetch_sub(1); }
+            } done{running_};
+            f();
+        });
+    }
+    void wait() { tasks_->wait(); }
+    PoolCounters& counters() override { return counters_; }
+
+private:
+    int threads_;
+    std::atomic<int> pending_{0}, running_{0};
+    PoolCounters counters_;
+    // Waited for before the pool ends (a task_group's own destructor may throw).
+    std::unique_ptr<tbb::task_group> tasks_ = std::make_unique<tbb::task_group>();
+};
+
+}  // namespace
+
+std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletGroup> groups, const SimParams& p,
+                                                        const SimOptions& opt, DropletPoolStats* stats) {
+    p.validate();
+    validate_batch_options(opt);
+    SimOptions o = opt;
+    if (o.measure_area_ratio && o.reference_area == 0.0) o.reference_area = equilibrium_area(p);
+    const std::size_t G = groups.size();
+    std::vector<DropletGroupResult> out(G);
+    std::vector<std::unique_ptr<GroupSource>> sources(G);
+    std::vector<std::unique_ptr<GrainGrid>> grids(G);
+    std::vector<std::unique_ptr<MediumRun>> runs(G);
+    // As simulate_droplets: recordings and groups of so few starts that a block of 8 lanes
+    // would be mostly idle run on the scalar kernel, a task per droplet.
+    const auto scalar = [&](std::size_t g) {
+        return o.record_path || o.record_area_every > 0 || (o.lanes == 0 && groups[g].x0s.size() < kBatchMinStarts);
+    };
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, G, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t g = r.begin(); g != r.end(); ++g) {
+            sources[g] = std::make_unique<GroupSource>(groups[g], out[g]);
+            grids[g] = std::make_unique<GrainGrid>(build_grain_grid(*groups[g].medium));
+            if (!scalar(g)) runs[g] = std::make_unique<MediumRun>(*groups[g].medium, *grids[g], p, o);
+        }
+    });
+    const int threads = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+                              tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    Pool pool(std::max(1, threads));
+    for (std::size_t g = 0; g < G; ++g) {
+        GroupSource* src = sources[g].get();
+        const std::size_t n = groups[g].x0s.size();
+        if (scalar(g)) {
+            const Medium* m = groups[g].medium;
+            const GrainGrid* grid = grids[g].get();
+            for (std::size_t k = 0; k < n; ++k)
+                pool.run([src, m, grid, &p, &o] {
+                    std::size_t taken;
+                    if (src->take(taken)) src->ended(taken, simulate_droplet(*m, *grid, p, src->x0(taken), o));
+                });
+            continue;
+        }
+        // As many blocks as simulate_droplets would make; each takes the group's next starts.
+        const MediumRun* mr = runs[g].get();
+        const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(mr->widest);
+        const std::size_t blocks = std::max<std::size_t>(1, (n + per_block - 1) / per_block);
+        for (std::size_t b = 0; b < blocks; ++b)
+            pool.run([src, mr, n, blocks, pp = &pool] {
+                if (src->exhausted()) return;
+                Block block(*mr, lanes_for((n + blocks - 1) / blocks, mr->widest));
+                block.fill(*src);
+                block.run(*src, pp);
+            });
+    }
+    pool.wait();
+    for (std::size_t g = 0; g < G; ++g) sources[g]->close();
+    if (stats) {
+        const PoolCounters& n = pool.counters();
+        stats->splits += n.splits.load();
+        stats->droplets_cut += n.cut.load();
+        stats->lane_steps += n.lane_steps.load();
+        stats->droplet_steps += n.droplet_steps.load();
+    }
     return out;
 }
 

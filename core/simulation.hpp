@@ -2,6 +2,7 @@
 /// \file
 /// The simulation loop composing the kernels, and the many-droplets entry point that sweeps,
 /// objectives and the CLI call.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -63,5 +64,55 @@ inline constexpr std::size_t kBatchMinStarts = 4;
 std::vector<DropletResult> simulate_droplets(const Medium& m, const SimParams& p,
                                              std::span<const double> x0s,
                                              const SimOptions& opt = {});
+
+/// When the rest of a group's droplets are not needed (simulate_droplet_groups): once the
+/// droplets that ended make the group's outcome certain for the caller, e.g. an objective for
+/// which that many stuck starts, or one failed start, make a layout infeasible.
+struct DropletGroupStop {
+    int stuck = 0;        ///< \> 0: decided once this many of its droplets ended stuck
+    bool failed = false;  ///< decided once one of its droplets failed
+};
+
+/// One medium's droplets in a pooled run.
+struct DropletGroup {
+    const Medium* medium = nullptr;  ///< not owned; must outlive the call
+    std::span<const double> x0s;     ///< the starts
+    DropletGroupStop stop;           ///< none by default: every droplet runs to its end
+};
+
+/// What a pooled run did with one group.
+struct DropletGroupResult {
+    /// Per start, in order: simulate_droplet's result bit for bit where ended[k] is 1; where
+    /// it is 0 only x0 is set.
+    std::vector<DropletResult> drops;
+    std::vector<std::uint8_t> ended;  ///< per start: 1 when drops[k] is its droplet's result
+    /// -1: every droplet ran to its end (ended is all 1). Otherwise the group's stop rule held
+    /// at this step: the first step s (each droplet counting its own steps) such that the
+    /// droplets that ended within s steps meet the rule. Exactly those droplets have ended[k]
+    /// = 1; every other one was still running at step s (or ended later). The step and that
+    /// set depend only on the droplets, never on threads or scheduling: every droplet runs
+    /// until it ends or reaches the step.
+    long decided_at = -1;
+};
+
+/// What a pooled run did, added to by each call (the bench and the tests read it).
+struct DropletPoolStats {
+    long splits = 0;         ///< blocks that handed half their droplets to an idle thread
+    long droplets_cut = 0;   ///< droplets dropped at their group's decision
+    long lane_steps = 0;     ///< steps times lanes the batch kernel ran, idle lanes included
+    long droplet_steps = 0;  ///< steps of live droplets among them
+};
+
+/// Many groups of droplets (one medium and its starts each) pooled over every thread: each
+/// group's blocks of lanes refill from the group's starts, blocks of every group run side by
+/// side, and a thread that runs out of work takes half of the droplets of a block still
+/// running, so that a batch ends when its work does rather than with its slowest group.
+/// Every result that ends equals simulate_droplets' bit for bit (a droplet's bits do not
+/// depend on its lane, block, neighbours or thread), and so do the compact paths
+/// (SimOptions::path_every). A group with a stop rule drops the droplets it no longer needs
+/// (DropletGroupResult::decided_at). 'stats', if given, is added to. Throws InputError as
+/// simulate_droplets.
+std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletGroup> groups, const SimParams& p,
+                                                        const SimOptions& opt = {}, DropletPoolStats* stats = nullptr);
 
 }  // namespace droptort

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <bit>
@@ -320,6 +321,129 @@ TEST(BatchKernel, RecordingsTakeTheScalarPath) {
         EXPECT_EQ(got[i].area.size(), ref.area.size());
         EXPECT_EQ(got[i].ring_x, ref.ring_x);
         EXPECT_EQ(bits(got[i].path_length), bits(ref.path_length));
+    }
+}
+
+// ---- Pooled groups (simulate_droplet_groups) ----
+
+// Scenes of the default parameters, pooled into one call: every droplet equals the scalar
+// kernel's, with and without compact paths, on 1 and 2 threads and every lane width.
+TEST(BatchKernel, PooledGroupsEqualTheScalarKernelBitForBit) {
+    std::vector<Scene> pooled;
+    for (const Scene& sc : scenes())
+        if (sc.params.np == SimParams{}.np && sc.params.k_pen == SimParams{}.k_pen &&
+            sc.params.max_time == SimParams{}.max_time && sc.options.broadphase == Broadphase::grid)
+            pooled.push_back(sc);
+    ASSERT_GE(pooled.size(), 5u);
+    for (int every : {0, 7}) {
+        std::vector<std::vector<DropletResult>> ref;
+        for (Scene sc : pooled) {
+            sc.options.path_every = every;
+            ref.push_back(scalar_results(sc));
+        }
+        for (int threads : {1, 2}) {
+            tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+            for (int lanes : {8, 16, 32}) {
+                std::vector<DropletGroup> groups;
+                for (const Scene& sc : pooled) groups.push_back({&sc.medium, sc.starts, {}});
+                SimOptions o;
+                o.lanes = lanes;
+                o.path_every = every;
+                DropletPoolStats stats;
+                const auto got = simulate_droplet_groups(groups, SimParams{}, o, &stats);
+                ASSERT_EQ(got.size(), pooled.size());
+                for (std::size_t g = 0; g < got.size(); ++g) {
+                    EXPECT_EQ(got[g].decided_at, -1);
+                    ASSERT_EQ(got[g].drops.size(), ref[g].size());
+                    for (std::size_t i = 0; i < ref[g].size(); ++i) {
+                        EXPECT_EQ(got[g].ended[i], 1);
+                        expect_identical(got[g].drops[i], ref[g][i],
+                                         pooled[g].name + ", pooled, " + std::to_string(threads) + " threads, " +
+                                             std::to_string(lanes) + " lanes, path every " + std::to_string(every) +
+                                             ", start " + std::to_string(i));
+                    }
+                }
+                EXPECT_EQ(stats.droplets_cut, 0);
+                EXPECT_GE(stats.lane_steps, stats.droplet_steps);
+            }
+        }
+    }
+}
+
+TEST(BatchKernel, APooledGroupSplitsOverIdleThreadsWithTheSameBits) {
+    // One group alone on 2 threads: its block hands half of its droplets to the idle thread
+    // (again and again as they end), and each droplet still has the scalar kernel's bits.
+    const Medium m = test::random_medium(0.7, 3, 0.03);
+    const std::vector<double> x0 = spread(40, 0.01, 0.99);
+    const GrainGrid grid = build_grain_grid(m);
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    const DropletGroup g{&m, x0, {}};
+    DropletPoolStats stats;
+    const auto got = simulate_droplet_groups(std::span<const DropletGroup>(&g, 1), SimParams{}, SimOptions{}, &stats);
+    for (std::size_t i = 0; i < x0.size(); ++i)
+        expect_identical(got[0].drops[i], simulate_droplet(m, grid, SimParams{}, x0[i]), "start " + std::to_string(i));
+    if (tbb::this_task_arena::max_concurrency() >= 2) EXPECT_GT(stats.splits, 0);
+}
+
+// The step a stop rule decides at, computed from every droplet's full result: the first step
+// by which the droplets ended within it meet the rule.
+long expected_decision(const std::vector<DropletResult>& full, const DropletGroupStop& rule) {
+    std::vector<long> steps;
+    for (const DropletResult& d : full) steps.push_back(d.steps);
+    std::sort(steps.begin(), steps.end());
+    for (long s : steps) {
+        int stuck = 0, failed = 0;
+        for (const DropletResult& d : full) {
+            if (d.steps > s) continue;
+            stuck += d.status == Status::stuck;
+            failed += d.status == Status::failed;
+        }
+        if ((rule.failed && failed > 0) || (rule.stuck > 0 && stuck >= rule.stuck)) return s;
+    }
+    return -1;
+}
+
+TEST(BatchKernel, AStopRuleDecidesAtTheSameStepWhateverTheSchedule) {
+    // A floor that holds some droplets (stuck) and grains that blow others up (failed), more
+    // starts than lanes (refills: droplets at different steps when the rule holds), 1 and 2
+    // threads, every lane width: the decision's step and the droplets that ended by it are
+    // the same, each with the scalar kernel's bits, and droplets are dropped at it.
+    const std::vector<std::pair<std::string, DropletGroupStop>> cases = {
+        {"mixed exits and a floor", {3, false}},   {"mixed exits and a floor", {2, true}},
+        {"NaN blow-up in some lanes", {0, true}},  {"area blow-up in some lanes", {1, true}},
+        {"time cap, sampled path, S0", {2, false}}};
+    for (const Scene& sc : scenes()) {
+        for (const auto& [name, rule] : cases) {
+            if (name != sc.name) continue;
+            const std::vector<DropletResult> full = scalar_results(sc);
+            const long want = expected_decision(full, rule);
+            ASSERT_GT(want, 0) << sc.name;
+            long cut = 0;
+            for (int threads : {1, 2}) {
+                tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+                for (int lanes : {8, 16, 32}) {
+                    SimOptions o = sc.options;
+                    o.lanes = lanes;
+                    const DropletGroup g{&sc.medium, sc.starts, rule};
+                    DropletPoolStats stats;
+                    const auto got = simulate_droplet_groups(std::span<const DropletGroup>(&g, 1), sc.params, o, &stats);
+                    const std::string where = sc.name + ", rule " + std::to_string(rule.stuck) + "/" +
+                                              std::to_string(rule.failed) + ", " + std::to_string(threads) +
+                                              " threads, " + std::to_string(lanes) + " lanes";
+                    EXPECT_EQ(got[0].decided_at, want) << where;
+                    for (std::size_t i = 0; i < full.size(); ++i) {
+                        const bool ended = want < 0 || full[i].steps <= want;
+                        EXPECT_EQ(got[0].ended[i], ended ? 1 : 0) << where << ", start " << i;
+                        if (ended) expect_identical(got[0].drops[i], full[i], where + ", start " + std::to_string(i));
+                    }
+                    cut += stats.droplets_cut;
+                }
+            }
+            // Droplets that run past the decision are dropped there (not all: one that ended
+            // before the decision was known is simply left out).
+            if (std::any_of(full.begin(), full.end(), [&](const DropletResult& d) { return d.steps > want; }))
+                EXPECT_GT(cut, 0) << sc.name;
+        }
     }
 }
 
