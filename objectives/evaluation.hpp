@@ -20,6 +20,14 @@ struct Evaluation {
     int failed = 0;            ///< droplets whose run failed (NaN, blow-up)
     long steps = 0;            ///< time steps simulated, all droplets
     std::vector<int> touched_grains;  ///< union over the droplets, ascending
+    /// Work left undone because the optimizer's decisions could not depend on it
+    /// (EvaluationShortcuts): "" every droplet simulated to its end; "stopped" the droplets
+    /// stopped once the ones that ended decided the candidate (value, tortuosity,
+    /// stuck_fraction, failed, steps and touched_grains then cover only the starts that ended
+    /// by the decision's step; the others count as contributing nothing, each with the
+    /// decision's step in steps); "skipped" not simulated at all (its porosity decided it:
+    /// status "porosity", value, tortuosity, stuck_fraction, failed and steps 0).
+    std::string shortcut;
 };
 
 }  // namespace droptort

@@ -15,6 +15,27 @@
 
 namespace droptort {
 
+/// Work an evaluation may leave undone because the optimizer's decisions cannot depend on it:
+/// an optimizer declares what it reads (Evaluator::set_shortcuts), and the objective applies a
+/// shortcut only where its own settings make the candidate's feasibility and fitness certain
+/// without the rest. The candidates it applies to carry Evaluation::shortcut; every other
+/// candidate is evaluated exactly as evaluate() does, bit for bit.
+struct EvaluationShortcuts {
+    /// A failed start decides the candidate (infeasible, fitness 0): its other droplets stop.
+    bool stop_at_failure = false;
+    /// Starts stuck past the infeasible share decide it (infeasible, fitness 0 under "reject"):
+    /// its other droplets stop. Only for optimizers that read nothing of an infeasible
+    /// candidate but its feasibility and fitness.
+    bool stop_at_stuck = false;
+    /// Porosity below (above) the constraint's band decides it (infeasible, fitness 0 under
+    /// "reject"): it is not simulated.
+    bool skip_below_band = false;
+    bool skip_above_band = false;
+    /// \> 0: record each simulated candidate's compact paths, a point every this many steps:
+    /// probe_paths' result for it, bit for bit, without simulating it again.
+    int path_every = 0;
+};
+
 /// The interface of what a search maximises: a layout in, an Evaluation out.
 class Objective {
 public:
@@ -40,6 +61,15 @@ public:
         (void)every;
         return {};
     }
+    /// Evaluates a batch of layouts in parallel, one Evaluation per layout in order, allowed to
+    /// take 'shortcuts'. With paths non-null and shortcuts.path_every \> 0, (*paths)[i] is what
+    /// probe_paths(*layouts[i], shortcuts.path_every) would return, or empty where nothing was
+    /// recorded (a candidate not simulated or stopped early). The default evaluates each layout
+    /// with evaluate() on TBB threads, takes no shortcut and records nothing
+    /// (objectives/tortuosity_objective.cpp).
+    virtual std::vector<Evaluation> evaluate_batch(std::span<const std::vector<double>* const> layouts,
+                                                   const EvaluationShortcuts& shortcuts,
+                                                   std::vector<std::vector<std::vector<PathPoint>>>* paths) const;
 };
 
 }  // namespace droptort

@@ -1,5 +1,8 @@
 #include "objectives/tortuosity_objective.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -136,6 +139,11 @@ double TortuosityObjective::constraint(std::span<const double> layout) const {
 }
 
 Evaluation TortuosityObjective::score(const Medium& m, const std::vector<DropletResult>& drops) const {
+    return tally(m, drops, nullptr, 0);
+}
+
+Evaluation TortuosityObjective::tally(const Medium& m, const std::vector<DropletResult>& drops,
+                                      const std::vector<std::uint8_t>* ended, long cut_steps) const {
     Evaluation e;
     e.porosity = m.porosity;
     e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
@@ -143,7 +151,12 @@ Evaluation TortuosityObjective::score(const Medium& m, const std::vector<Droplet
     double sum_exited = 0.0;
     double sum = 0.0;  // stuck starts count as stuck_value, failed ones as 0; in start order
     std::vector<int> touched;
-    for (const DropletResult& d : drops) {
+    for (std::size_t k = 0; k < drops.size(); ++k) {
+        const DropletResult& d = drops[k];
+        if (ended && !(*ended)[k]) {
+            e.steps += cut_steps;
+            continue;
+        }
         e.steps += d.steps;
         touched.insert(touched.end(), d.touched_grains.begin(), d.touched_grains.end());
         if (d.status == Status::failed) {
@@ -175,8 +188,7 @@ Evaluation TortuosityObjective::score(const Medium& m, const std::vector<Droplet
     return e;
 }
 
-Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
-    Medium m = with_layout(base_, layout);
+std::optional<Evaluation> TortuosityObjective::before_simulation(Medium& m) const {
     for (const Grain& g : m.grains) {
         if (!std::isfinite(g.x) || !std::isfinite(g.y)) {
             Evaluation e;
@@ -194,7 +206,86 @@ Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
         e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
         return e;
     }
+    return std::nullopt;
+}
+
+Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
+    Medium m = with_layout(base_, layout);
+    if (auto e = before_simulation(m)) return *e;
     return score(m, simulate_droplets(m, params_, starts_));
+}
+
+std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std::vector<double>* const> layouts,
+                                                            const EvaluationShortcuts& sc,
+                                                            std::vector<std::vector<std::vector<PathPoint>>>* paths) const {
+    const std::size_t n = layouts.size();
+    std::vector<Evaluation> out(n);
+    std::vector<Medium> media(n);
+    std::vector<std::uint8_t> simulate(n, 0);
+    const bool reject = settings_.infeasible == "reject";
+    // The porosity decides a candidate under "reject" when it is out of the band: infeasible
+    // and fitness 0 whatever its droplets do (stuck and failed only change the status).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            media[i] = with_layout(base_, *layouts[i]);
+            if (auto e = before_simulation(media[i])) {
+                out[i] = std::move(*e);
+                continue;
+            }
+            const double phi = media[i].porosity;
+            const double violation = std::max(0.0, std::abs(phi - phi0_) - settings_.porosity_tolerance);
+            if (reject && violation > 0.0 && ((phi < phi0_ && sc.skip_below_band) || (phi > phi0_ && sc.skip_above_band))) {
+                Evaluation& e = out[i];
+                e.porosity = phi;
+                e.violation = violation;
+                e.status = "porosity";
+                e.shortcut = "skipped";
+                continue;
+            }
+            simulate[i] = 1;
+        }
+    });
+    // The stop rule: the fewest stuck starts whose share is past max_stuck_fraction (score's
+    // own comparison, which only grows with the count), and any failed start.
+    DropletGroupStop stop;
+    stop.failed = sc.stop_at_failure;
+    if (sc.stop_at_stuck && reject) {
+        const double total = static_cast<double>(starts_.size());
+        for (std::size_t k = 1; k <= starts_.size(); ++k) {
+            const bool past = settings_.kind == "single" ? true : static_cast<int>(k) / total > settings_.max_stuck_fraction;
+            if (past) {
+                stop.stuck = static_cast<int>(k);
+                break;
+            }
+        }
+    }
+    std::vector<DropletGroup> groups;
+    std::vector<std::size_t> which;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!simulate[i]) continue;
+        groups.push_back({&media[i], starts_, stop});
+        which.push_back(i);
+    }
+    SimOptions o;
+    const bool record = paths && sc.path_every > 0;
+    if (record) o.path_every = sc.path_every;
+    std::vector<DropletGroupResult> res = simulate_droplet_groups(groups, params_, o);
+    if (paths) paths->assign(n, {});
+    for (std::size_t j = 0; j < which.size(); ++j) {
+        const std::size_t i = which[j];
+        DropletGroupResult& g = res[j];
+        // Stopped only if some droplet did not end by the decision; otherwise it is complete.
+        const bool complete = std::find(g.ended.begin(), g.ended.end(), 0) == g.ended.end();
+        if (complete) {
+            out[i] = score(media[i], g.drops);
+            if (record)
+                for (DropletResult& d : g.drops) (*paths)[i].push_back(std::move(d.path));
+        } else {
+            out[i] = tally(media[i], g.drops, &g.ended, g.decided_at);
+            out[i].shortcut = "stopped";
+        }
+    }
+    return out;
 }
 
 }  // namespace droptort
@@ -208,6 +299,20 @@ std::vector<std::vector<PathPoint>> TortuosityObjective::probe_paths(std::span<c
     for (DropletResult& d : simulate_droplets(with_layout(base_, layout), params_, starts_, o))
         paths.push_back(std::move(d.path));
     return paths;
+}
+
+// The interface's default, defined here with the objectives that run simulations: each
+// layout evaluated on its own, in parallel.
+std::vector<Evaluation> Objective::evaluate_batch(std::span<const std::vector<double>* const> layouts,
+                                                  const EvaluationShortcuts& shortcuts,
+                                                  std::vector<std::vector<std::vector<PathPoint>>>* paths) const {
+    (void)shortcuts;
+    std::vector<Evaluation> out(layouts.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, layouts.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = evaluate(*layouts[i]);
+    });
+    if (paths) paths->assign(layouts.size(), {});
+    return out;
 }
 
 }  // namespace droptort

@@ -6,6 +6,7 @@
 /// more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which
 /// traps the droplets entering elsewhere than the middle pays for it in the search.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,12 @@ public:
     double constraint(std::span<const double> layout) const override;
     double min_gap() const override { return settings_.min_gap; }
     std::vector<std::vector<PathPoint>> probe_paths(std::span<const double> layout, int every) const override;
+    /// The batch pooled over every thread (simulate_droplet_groups), with the shortcuts the
+    /// settings allow: stop_at_failure always, stop_at_stuck and the porosity skips under
+    /// infeasible "reject" only (under "penalty" an infeasible fitness needs the value).
+    std::vector<Evaluation> evaluate_batch(std::span<const std::vector<double>* const> layouts,
+                                           const EvaluationShortcuts& shortcuts,
+                                           std::vector<std::vector<std::vector<PathPoint>>>* paths) const override;
 
     /// The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.
     const std::vector<double>& start_xs() const { return starts_; }
@@ -75,6 +82,13 @@ public:
     Evaluation score(const Medium& layout_medium, const std::vector<DropletResult>& drops) const;
 
 private:
+    // score() over the starts with ended[k] (all when null); the others count as contributing
+    // nothing but 'cut_steps' steps each (a group stopped at its decision).
+    Evaluation tally(const Medium& m, const std::vector<DropletResult>& drops, const std::vector<std::uint8_t>* ended,
+                     long cut_steps) const;
+    // What evaluate() decides before any droplet (non-finite grains, the gap), or nothing.
+    std::optional<Evaluation> before_simulation(Medium& m) const;
+
     Medium base_;
     SimParams params_;
     ObjectiveSettings settings_;

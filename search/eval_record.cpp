@@ -115,11 +115,17 @@ nlohmann::json record_to_json(const EvalRecord& r) {
     return j;
 }
 
+// Keys of fields added after checkpoints were first written: a line without one (an earlier
+// version's) reads it as its default, so such a checkpoint still resumes.
+namespace {
+bool optional_key(const char* key) { return std::strcmp(key, "sc") == 0; }
+}  // namespace
+
 EvalRecord record_from_json(const nlohmann::json& j, const std::string& where) {
     JsonObject o(j, where);
     EvalRecord r;
 #define DROPTORT_RECORD_FIELD(name, key, type, member, csv, doc) \
-    if (*key) read_value(o, key, r.member);
+    if (*key && !(optional_key(key) && !j.contains(key))) read_value(o, key, r.member);
 #include "search/eval_record_fields.inl"
     o.finish();
     return r;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace droptort {
@@ -52,6 +53,8 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     c.set_replay(std::move(mine));
     c.checkpoint_ = checkpoint_;
     c.farm_ = farm_;
+    c.shortcuts_ = shortcuts_;
+    c.savings_ = savings_;
     return c;
 }
 
@@ -135,6 +138,8 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         }
     }
     std::vector<Evaluation> fresh(n);
+    recorded_.clear();
+    recorded_every_ = 0;
     if (farm_) {
         std::vector<const std::vector<double>*> todo;
         for (std::size_t i = 0; i < n; ++i)
@@ -143,6 +148,29 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
         for (std::size_t i = 0, k = 0; i < n; ++i)
             if (!served[i]) fresh[i] = std::move(done[k++]);
+    } else if (savings_.pooled) {
+        // The shortcuts the optimizer declared, less the savings switched off.
+        EvaluationShortcuts sc = shortcuts_;
+        if (!savings_.stop_decided) sc.stop_at_failure = sc.stop_at_stuck = false;
+        if (!savings_.skip_decided) sc.skip_below_band = sc.skip_above_band = false;
+        if (!savings_.recorded_paths) sc.path_every = 0;
+        std::vector<const std::vector<double>*> todo;
+        std::vector<std::size_t> at;
+        for (std::size_t i = 0; i < n; ++i)
+            if (!served[i]) {
+                todo.push_back(&batch[i]);
+                at.push_back(i);
+            }
+        std::vector<std::vector<std::vector<PathPoint>>> paths;
+        std::vector<Evaluation> done =
+            todo.empty() ? std::vector<Evaluation>{} : objective_.evaluate_batch(todo, sc, sc.path_every > 0 ? &paths : nullptr);
+        if (done.size() != todo.size()) throw std::runtime_error("the objective returned a wrong number of evaluations");
+        for (std::size_t j = 0; j < at.size(); ++j) {
+            if (sc.path_every > 0 && j < paths.size() && !paths[j].empty())
+                recorded_.push_back({at[j], batch[at[j]], done[j].steps, std::move(paths[j])});
+            fresh[at[j]] = std::move(done[j]);
+        }
+        recorded_every_ = sc.path_every;
     } else {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t i = r.begin(); i != r.end(); ++i)
@@ -157,6 +185,41 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
     }
     replay_pos_ = std::min(replay_.size(), replay_pos_ + n);
     return out;
+}
+
+EvaluationShortcuts Evaluator::fitness_only(int path_every) {
+    EvaluationShortcuts s;
+    s.stop_at_failure = s.stop_at_stuck = true;
+    s.skip_below_band = s.skip_above_band = true;
+    s.path_every = path_every;
+    return s;
+}
+
+namespace {
+// The same coordinates, bit for bit (so -0.0 is not 0.0 and a NaN matches only itself).
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+}  // namespace
+
+const std::vector<std::vector<PathPoint>>* Evaluator::recorded_paths(std::size_t k, int every) const {
+    if (every != recorded_every_) return nullptr;
+    for (const Recording& r : recorded_)
+        if (r.k == k) return &r.paths;
+    return nullptr;
+}
+
+std::vector<std::vector<PathPoint>> Evaluator::probe_paths(const std::vector<double>& x, int every) {
+    ++probes_;
+    if (every == recorded_every_) {
+        for (const Recording& r : recorded_) {
+            if (!same_bits(r.x, x)) continue;
+            ++probes_served_;
+            probe_steps_saved_ += r.steps;
+            return r.paths;
+        }
+    }
+    return objective_.probe_paths(x, every);
 }
 
 std::optional<Evaluation> Evaluator::evaluate_start() {

@@ -26,6 +26,17 @@ struct Improvement {
     Evaluation e;
 };
 
+/// The exact savings of the evaluation path (docs/contributing.md#exact-savings), every one on
+/// by default. None changes a decision or best.json; tests and the bench turn them off one by
+/// one to show it, and to measure what each saves.
+struct ExactSavings {
+    bool pooled = true;          ///< a batch's droplets pooled over every thread (simulate_droplet_groups)
+    bool stop_decided = true;    ///< the optimizer's stop_at_failure and stop_at_stuck shortcuts
+    bool skip_decided = true;    ///< the optimizer's porosity skips
+    bool recorded_paths = true;  ///< probe_paths() served from the evaluation's recording
+    bool parallel_decode = true; ///< the ramp search decodes a batch's candidates in parallel
+};
+
 /// Evaluates candidates for an optimizer under a budget, and keeps the best, the trace and the checkpoint.
 class Evaluator {
 public:
@@ -73,6 +84,41 @@ public:
     void set_farm(CandidateFarm* farm) { farm_ = farm; }
     CandidateFarm* farm() const { return farm_; }
 
+    /// What the running optimizer's decisions allow an evaluation to leave undone (none by
+    /// default: an optimizer that reads more of an evaluation than its feasibility and fitness,
+    /// a Python one say, sees every candidate evaluated in full). An optimizer declares them
+    /// for itself (Shortcuts below); the savings switched off are not taken.
+    void set_shortcuts(const EvaluationShortcuts& s) { shortcuts_ = s; }
+    const EvaluationShortcuts& shortcuts() const { return shortcuts_; }
+    /// Declares 'shortcuts' for as long as it lives, then restores the ones before (so that a
+    /// composite search's phases each declare their own).
+    class Shortcuts {
+    public:
+        Shortcuts(Evaluator& ev, const EvaluationShortcuts& s) : ev_(ev), saved_(ev.shortcuts_) { ev.shortcuts_ = s; }
+        ~Shortcuts() { ev_.shortcuts_ = saved_; }
+        Shortcuts(const Shortcuts&) = delete;
+        Shortcuts& operator=(const Shortcuts&) = delete;
+
+    private:
+        Evaluator& ev_;
+        EvaluationShortcuts saved_;
+    };
+    /// The shortcuts of an optimizer that reads nothing of an infeasible candidate but its
+    /// feasibility and fitness (best_improvement, an archive of feasible ones), recording paths
+    /// every 'path_every' steps (0: none).
+    static EvaluationShortcuts fitness_only(int path_every = 0);
+    void set_savings(const ExactSavings& s) { savings_ = s; }
+    const ExactSavings& savings() const { return savings_; }
+
+    /// objective().probe_paths(x, every), served from the last batch's recording when x was one
+    /// of its candidates and its paths were recorded at 'every' (the same bits, no simulation).
+    std::vector<std::vector<PathPoint>> probe_paths(const std::vector<double>& x, int every);
+    /// The recorded paths of candidate k of the last batch, if recorded at 'every'.
+    const std::vector<std::vector<PathPoint>>* recorded_paths(std::size_t k, int every) const;
+    long probes() const { return probes_; }                  ///< probe_paths() calls
+    long probes_served() const { return probes_served_; }    ///< ... served from a recording
+    long probe_steps_saved() const { return probe_steps_saved_; }  ///< steps those probes did not simulate
+
     /// An evaluator for multi-start run 'stream' (>= 1) with its own share of evaluations,
     /// sharing the objective, clock and cancellation. Its records stay with it until absorb().
     Evaluator child(int stream, long max_evaluations) const;
@@ -109,6 +155,18 @@ private:
     long spilled_count_ = 0;
     std::optional<Evaluation> start_;
     CandidateFarm* farm_ = nullptr;
+    EvaluationShortcuts shortcuts_;
+    ExactSavings savings_;
+    // The last batch's recorded paths: candidate, its coordinates, its steps and its paths.
+    struct Recording {
+        std::size_t k = 0;
+        std::vector<double> x;
+        long steps = 0;
+        std::vector<std::vector<PathPoint>> paths;
+    };
+    std::vector<Recording> recorded_;
+    int recorded_every_ = 0;
+    long probes_ = 0, probes_served_ = 0, probe_steps_saved_ = 0;
 };
 
 }  // namespace droptort

@@ -199,6 +199,7 @@ TEST(EvalRecordSchema, JsonSpillAndCsvCarryTheSameRecord) {
     r.e.failed = 1;
     r.e.steps = 123456;
     r.e.touched_grains = {1, 4, 9};
+    r.e.shortcut = "stopped";
     const EvalRecord j = record_from_json(json::parse(record_to_json(r).dump()), "r");
     std::FILE* f = std::tmpfile();
     write_record(f, r);
@@ -216,11 +217,11 @@ TEST(EvalRecordSchema, JsonSpillAndCsvCarryTheSameRecord) {
     EXPECT_FALSE(j.replayed);  // not a checkpoint field
     EXPECT_EQ(trace_csv_header(),
               "evaluation,stream,wall_seconds,value,best_so_far,fitness,feasible,status,porosity,tortuosity,"
-              "stuck_fraction,steps\n");
-    EXPECT_EQ(trace_csv_row(r), "7,2,1.250,0.33333333333333331,nan,0,0,stuck,0.69999999999999996,2.5,0.5,123456\n");
+              "stuck_fraction,steps,shortcut\n");
+    EXPECT_EQ(trace_csv_row(r), "7,2,1.250,0.33333333333333331,nan,0,0,stuck,0.69999999999999996,2.5,0.5,123456,stopped\n");
     std::size_t columns = 0;
     for (const RecordField& field : record_fields()) columns += field.csv;
-    EXPECT_EQ(columns, 12u);
+    EXPECT_EQ(columns, 13u);
 }
 
 TEST_F(Session, TheDefaultSearchIsOneConfig) {
