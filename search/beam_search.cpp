@@ -109,6 +109,14 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
     const double width = grains.empty() ? 0.0 : space.upper[grains.front().cx];
     const bool periodic = !grains.empty() && space.periodic[grains.front().cx];
     if (!grains.empty()) {
+        // Construction keeps children by value, stuck ones too, so they are simulated in full;
+        // but a failed child and one whose porosity is below the band are dropped whatever
+        // else they did, and the kept ones' paths are what the evaluation records.
+        EvaluationShortcuts sc;
+        sc.stop_at_failure = true;
+        sc.skip_below_band = true;
+        sc.path_every = s_.polish.path_every;
+        const Evaluator::Shortcuts declared(ev, sc);
         for (int build = 0; build < s_.constructions && !ev.stopped(); ++build) {
             Partial empty;
             empty.x = space.start;
@@ -118,7 +126,7 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
             }
             empty.depth = height;
             if (!ev.evaluate(empty.x)) break;  // the empty layout in the trace: T of a free fall
-            empty.paths = objective.probe_paths(empty.x, s_.polish.path_every);
+            empty.paths = ev.probe_paths(empty.x, s_.polish.path_every);
             std::vector<Partial> beam{std::move(empty)};
             for (std::uint64_t round = 0; !ev.stopped(); ++round) {
                 std::vector<std::vector<double>> batch;
@@ -167,7 +175,7 @@ void BeamSearch::run(Evaluator& ev, std::uint64_t seed) {
                     c.x = batch[i];
                     c.placed = beam[parent[i]].placed + 1;
                     c.depth = depth[i];
-                    if (!ev.stopped()) c.paths = objective.probe_paths(c.x, s_.polish.path_every);
+                    if (!ev.stopped()) c.paths = ev.probe_paths(c.x, s_.polish.path_every);
                     next.push_back(std::move(c));
                 }
                 beam = std::move(next);

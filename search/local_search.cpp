@@ -42,6 +42,8 @@ void LocalSearch::run(Evaluator& ev, std::uint64_t seed) {
     const auto first = ev.evaluate_start();
     if (!first) return;
     Evaluation cur = *first;
+    // Accept-if-better reads nothing of an infeasible candidate but that it is one.
+    const Evaluator::Shortcuts declared(ev, Evaluator::fitness_only());
     for (long it = 1; !ev.stopped(); ++it) {
         // Coordinates of the grains the droplets touched in the current layout.
         std::vector<std::size_t> touched_coords;

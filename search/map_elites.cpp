@@ -57,7 +57,6 @@ nlohmann::json MapElites::archive() const {
 
 void MapElites::run(Evaluator& ev, std::uint64_t seed) {
     const SearchSpace& space = ev.space();
-    const Objective& objective = ev.objective();
     double height = 0.0;
     const std::vector<GrainCoords> grains = grain_coords(space, height);
     elites_.clear();
@@ -77,18 +76,28 @@ void MapElites::run(Evaluator& ev, std::uint64_t seed) {
         bool probed = false;
     };
     std::map<int, Cell> archive;  // ordered by cell: parent choice does not depend on insertion order
-    auto offer = [&](const std::vector<double>& x, const Evaluation& e, long index) {
-        if (!e.feasible) return;  // a stuck or failed layout is never an elite
+    auto cell_of = [&](const Evaluation& e) {
         const double t = static_cast<double>(e.touched_grains.size());
-        const int cell = bin(t, 0.0, touched_max_) * bins + bin(e.porosity, phi0_ - s_.porosity_range, phi0_ + s_.porosity_range);
+        return bin(t, 0.0, touched_max_) * bins + bin(e.porosity, phi0_ - s_.porosity_range, phi0_ + s_.porosity_range);
+    };
+    // Whether (x, e) became its cell's elite.
+    auto offer = [&](const std::vector<double>& x, const Evaluation& e, long index) {
+        if (!e.feasible) return false;  // a stuck or failed layout is never an elite
+        const double t = static_cast<double>(e.touched_grains.size());
+        const int cell = cell_of(e);
         auto it = archive.find(cell);
-        if (it != archive.end() && !(e.fitness > it->second.e.fitness)) return;
+        if (it != archive.end() && !(e.fitness > it->second.e.fitness)) return false;
         Cell c;
         c.elite = {cell, t, e.porosity, index, e.value, x};
         c.e = e;
         archive[cell] = std::move(c);
+        return true;
     };
     offer(space.start, *first, ev.count());
+    // Only feasible candidates enter the archive, and only their paths are read: the
+    // evaluation records them, and a new elite keeps its recording instead of a later probe.
+    const int every = grains.empty() ? 0 : s_.moves.path_every;
+    const Evaluator::Shortcuts declared(ev, Evaluator::fitness_only(every));
     for (long it = 1; !ev.stopped(); ++it) {
         std::vector<std::vector<double>> batch;
         for (int k = 0; k < s_.batch; ++k) {
@@ -102,7 +111,7 @@ void MapElites::run(Evaluator& ev, std::uint64_t seed) {
                 std::advance(p, static_cast<long>(rng.below(archive.size())));
                 Cell& c = p->second;
                 if (!grains.empty() && !c.probed) {
-                    c.paths = objective.probe_paths(c.elite.layout, s_.moves.path_every);
+                    c.paths = ev.probe_paths(c.elite.layout, s_.moves.path_every);
                     c.probed = true;
                 }
                 x = c.elite.layout;
@@ -116,8 +125,15 @@ void MapElites::run(Evaluator& ev, std::uint64_t seed) {
         }
         const long before = ev.count();
         const auto results = ev.evaluate(batch);
-        for (std::size_t k = 0; k < batch.size(); ++k)
-            if (results[k]) offer(batch[k], *results[k], before + 1 + static_cast<long>(k));
+        for (std::size_t k = 0; k < batch.size(); ++k) {
+            if (!results[k] || !offer(batch[k], *results[k], before + 1 + static_cast<long>(k))) continue;
+            // The paths a probe of it would give, if the evaluation recorded them.
+            if (const auto* rec = every > 0 ? ev.recorded_paths(k, every) : nullptr) {
+                Cell& c = archive[cell_of(*results[k])];
+                c.paths = *rec;
+                c.probed = true;
+            }
+        }
     }
     for (auto& [cell, c] : archive) elites_.push_back(std::move(c.elite));
 }

@@ -148,10 +148,12 @@ void path_guided_variation(std::vector<double>& x, const SearchSpace& space, con
 void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream0, std::vector<double> current,
                          Evaluation cur, const PathGuidedSettings& s) {
     const SearchSpace& space = ev.space();
-    const Objective& objective = ev.objective();
     double height = 0.0;
     const std::vector<GrainCoords> grains = grain_coords(space, height);
-    auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : objective.probe_paths(current, s.path_every);
+    // The descent reads nothing of an infeasible candidate but that it is one (best_improvement),
+    // and the paths only of the one it accepts: the evaluation records them (path_every).
+    const Evaluator::Shortcuts declared(ev, Evaluator::fitness_only(grains.empty() ? 0 : s.path_every));
+    auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : ev.probe_paths(current, s.path_every);
     for (long it = 1; !ev.stopped(); ++it) {
         std::vector<std::vector<double>> batch(static_cast<std::size_t>(s.batch), current);
         for (int k = 0; k < s.batch; ++k) {
@@ -165,7 +167,7 @@ void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream
         if (pick >= 0) {
             current = batch[static_cast<std::size_t>(pick)];
             cur = *results[static_cast<std::size_t>(pick)];
-            if (!grains.empty() && !ev.stopped()) paths = objective.probe_paths(current, s.path_every);
+            if (!grains.empty() && !ev.stopped()) paths = ev.probe_paths(current, s.path_every);
         }
     }
 }

@@ -89,6 +89,8 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
     const bool full = !grains.empty() && grains.size() * 2 == space.size();
     std::optional<Ramps> best;
     if (full) {
+        // Phases 1 and 2 keep the best by feasibility and fitness alone (better, best_improvement).
+        const Evaluator::Shortcuts declared(ev, Evaluator::fitness_only());
         Medium base;
         base.domain.width = space.upper[grains.front().cx];
         base.domain.height = height;
