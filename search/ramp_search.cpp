@@ -1,5 +1,8 @@
 #include "search/ramp_search.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -105,6 +108,18 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 c.layout[grains[g].cy] = xy[2 * g + 1];
             }
         };
+        // A batch's decoding (a few exact union areas per candidate: the repair's bisection) in
+        // parallel when the savings allow; each candidate's layout depends on it alone.
+        const auto decode_all = [&](std::vector<Ramps>& batch) {
+            if (!ev.savings().parallel_decode) {
+                for (Ramps& c : batch) decode(c);
+                return;
+            }
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t k = r.begin(); k != r.end(); ++k) decode(batch[k]);
+                              });
+        };
         const auto better = [](const Ramps& a, const Ramps& b) {  // feasible first, then fitness
             if (a.e.feasible != b.e.feasible) return a.e.feasible;
             return a.e.fitness > b.e.fitness;
@@ -126,9 +141,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                         double& w = c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
                         w = total > 0.0 ? w / total : 1.0 / c.count;
                     }
-                    decode(c);
                     batch.push_back(std::move(c));
                 }
+                decode_all(batch);
                 std::vector<std::vector<double>> xs;
                 for (const Ramps& c : batch) xs.push_back(c.layout);
                 const auto results = ev.evaluate(xs);
@@ -153,9 +168,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                         const double w = box.hi[q] - box.lo[q];
                         c.p[q] = std::clamp(c.p[q] + rng.uniform(-step, step) * w, box.lo[q], box.hi[q]);
                     }
-                    decode(c);
                     batch.push_back(std::move(c));
                 }
+                decode_all(batch);
                 std::vector<std::vector<double>> xs;
                 for (const Ramps& c : batch) xs.push_back(c.layout);
                 used += static_cast<long>(xs.size());
