@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(droptort_bench bench_kernel.cpp)
 target_link_libraries(droptort_bench PRIVATE droptort_core benchmark::benchmark)
+add_executable(droptort_bench_savings bench_savings.cpp)
+target_link_libraries(droptort_bench_savings PRIVATE droptort_search)
