@@ -140,20 +140,23 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
     std::vector<Evaluation> fresh(n);
     recorded_.clear();
     recorded_every_ = 0;
+    // The shortcuts the optimizer declared, less the savings switched off (they ride on the
+    // pooled path).
+    EvaluationShortcuts sc = savings_.pooled ? shortcuts_ : EvaluationShortcuts{};
+    if (!savings_.stop_decided) sc.stop_at_failure = sc.stop_at_stuck = false;
+    if (!savings_.skip_decided) sc.skip_below_band = sc.skip_above_band = false;
+    if (!savings_.recorded_paths) sc.path_every = 0;
     if (farm_) {
         std::vector<const std::vector<double>*> todo;
         for (std::size_t i = 0; i < n; ++i)
             if (!served[i]) todo.push_back(&batch[i]);
-        std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo);
+        EvaluationShortcuts remote = sc;
+        remote.path_every = 0;  // a farm records no paths
+        std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo, remote);
         if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
         for (std::size_t i = 0, k = 0; i < n; ++i)
             if (!served[i]) fresh[i] = std::move(done[k++]);
     } else if (savings_.pooled) {
-        // The shortcuts the optimizer declared, less the savings switched off.
-        EvaluationShortcuts sc = shortcuts_;
-        if (!savings_.stop_decided) sc.stop_at_failure = sc.stop_at_stuck = false;
-        if (!savings_.skip_decided) sc.skip_below_band = sc.skip_above_band = false;
-        if (!savings_.recorded_paths) sc.path_every = 0;
         std::vector<const std::vector<double>*> todo;
         std::vector<std::size_t> at;
         for (std::size_t i = 0; i < n; ++i)

@@ -45,6 +45,8 @@ std::string evaluation_bytes(const Evaluation& e) {
     s += e.status;
     put(s, static_cast<std::uint32_t>(e.touched_grains.size()));
     for (int g : e.touched_grains) put(s, static_cast<std::int32_t>(g));
+    put(s, static_cast<std::uint32_t>(e.shortcut.size()));
+    s += e.shortcut;
     return s;
 }
 
@@ -61,6 +63,8 @@ Evaluation evaluation_from_bytes(const std::string& b) {
     r.take(e.status.data(), e.status.size());
     e.touched_grains.resize(r.get<std::uint32_t>());
     for (int& g : e.touched_grains) g = r.get<std::int32_t>();
+    e.shortcut.resize(r.get<std::uint32_t>());
+    r.take(e.shortcut.data(), e.shortcut.size());
     return e;
 }
 
@@ -74,16 +78,44 @@ std::vector<double> layout_from_bytes(const std::string& b) {
     return x;
 }
 
+namespace {
+
+// The shortcuts a unit carries before its layout (paths are not recorded on a farm).
+constexpr std::size_t kShortcutBytes = 4;
+std::string shortcut_bytes(const EvaluationShortcuts& s) {
+    return {static_cast<char>(s.stop_at_failure), static_cast<char>(s.stop_at_stuck),
+            static_cast<char>(s.skip_below_band), static_cast<char>(s.skip_above_band)};
+}
+
+Evaluation evaluate_unit(const Objective& objective, const std::string& unit) {
+    if (unit.size() < kShortcutBytes) throw std::runtime_error("MPI: a truncated candidate message");
+    EvaluationShortcuts s;
+    s.stop_at_failure = unit[0] != 0;
+    s.stop_at_stuck = unit[1] != 0;
+    s.skip_below_band = unit[2] != 0;
+    s.skip_above_band = unit[3] != 0;
+    const std::vector<double> x = layout_from_bytes(unit.substr(kShortcutBytes));
+    const std::vector<double>* one[] = {&x};
+    return objective.evaluate_batch(one, s, nullptr).front();
+}
+
+}  // namespace
+
 CandidatesOverRanks::CandidatesOverRanks(const Objective& objective)
     : objective_(objective), farm_([this](const std::string& unit) {
-          return evaluation_bytes(objective_.evaluate(layout_from_bytes(unit)));
+          return evaluation_bytes(evaluate_unit(objective_, unit));
       }) {}
 
 std::vector<Evaluation> CandidatesOverRanks::evaluate(
     std::span<const std::vector<double>* const> candidates) {
+    return evaluate(candidates, EvaluationShortcuts{});
+}
+
+std::vector<Evaluation> CandidatesOverRanks::evaluate(
+    std::span<const std::vector<double>* const> candidates, const EvaluationShortcuts& shortcuts) {
     std::vector<std::string> units;
     units.reserve(candidates.size());
-    for (const std::vector<double>* x : candidates) units.push_back(layout_bytes(*x));
+    for (const std::vector<double>* x : candidates) units.push_back(shortcut_bytes(shortcuts) + layout_bytes(*x));
     std::vector<Evaluation> out(candidates.size());
     farm_.run(units,
               [&](std::size_t i, std::string result) { out[i] = evaluation_from_bytes(result); });

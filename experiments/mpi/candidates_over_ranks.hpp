@@ -16,6 +16,9 @@ class CandidatesOverRanks : public CandidateFarm {
     explicit CandidatesOverRanks(const Objective& objective);
     std::vector<Evaluation> evaluate(
         std::span<const std::vector<double>* const> candidates) override;
+    // Each rank evaluates its candidates with the shortcuts (Objective::evaluate_batch).
+    std::vector<Evaluation> evaluate(std::span<const std::vector<double>* const> candidates,
+                                     const EvaluationShortcuts& shortcuts) override;
     void serve() { farm_.serve(); }
     FarmTraffic traffic() const { return farm_.traffic(); }
 
@@ -24,7 +27,8 @@ class CandidatesOverRanks : public CandidateFarm {
     WorkFarm farm_;
 };
 
-// The wire form of an evaluation and of a layout (exact: doubles as their bytes).
+// The wire form of an evaluation and of a layout (exact: doubles as their bytes); a unit is
+// the shortcuts' flags, then the layout.
 std::string evaluation_bytes(const Evaluation& e);
 Evaluation evaluation_from_bytes(const std::string& b);
 std::string layout_bytes(const std::vector<double>& x);
