@@ -480,6 +480,24 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
 }
 
 // ---- Pooled groups (simulate_droplet_groups) ----
+//
+// A search evaluates a batch of candidates: a medium each, its droplets from the objective's
+// starts. One block of lanes holds droplets of one medium only (BatchConstants is one grid),
+// so the pool shares out work at the block level: every group's blocks are TBB tasks, a block
+// refills its lanes from its own group's starts (whichever block of the group asks first),
+// and a block that has no starts left to refill from, while some thread has nothing to do,
+// hands the later half of its live droplets to a new task (a split). Splitting, narrowing and
+// refilling only move droplets between lanes, which never changes a droplet's bits.
+//
+// A stop rule (DropletGroupStop) makes the group's result a function of its droplets alone,
+// whatever the schedule: the decision step D is the first step s such that the droplets that
+// ended within s steps meet the rule. The pool learns of ends in any order, so it keeps a
+// tentative D* (the first such step among the ends seen so far), which only comes down, and
+// runs every other droplet of the group until it ends or reaches D*: lanes run with D* as
+// their time cap, which stops them exactly there with their bits up to it unchanged, and
+// droplets not yet started still start. When the group is done, D* is D: any droplet that
+// ended within D steps was seen (it ran that far), and every droplet that did not has reached
+// D. The results kept are exactly those of the droplets that ended within D steps.
 
 namespace {
 

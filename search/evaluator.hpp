@@ -4,6 +4,17 @@
 /// candidates in parallel (TBB), counts them, keeps the best so far, records the trace and
 /// enforces the budget. Results never depend on thread count or scheduling: a batch is
 /// simulated in parallel but accounted for in candidate order.
+///
+/// Exact savings (docs/contributing.md\#exact-savings). A batch's droplets are pooled over
+/// every thread (Objective::evaluate_batch, simulate_droplet_groups): blocks of every
+/// candidate side by side, a thread that runs out of work taking half of a running block, so
+/// that a batch does not wait for its slowest candidate on one thread. An optimizer declares
+/// what its decisions read (set_shortcuts; none by default), and the evaluation leaves undone
+/// only what cannot change them: the rest of a candidate once its failed or stuck starts made
+/// it infeasible with fitness 0, the simulation of one whose porosity did, and the second
+/// simulation of a probe_paths of a candidate it has just evaluated (the paths recorded during
+/// the evaluation). Those candidates say so (Evaluation::shortcut); every other candidate,
+/// every decision and the best are what they would be without, bit for bit.
 #include <chrono>
 #include <cstdio>
 #include <functional>
