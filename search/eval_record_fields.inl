@@ -29,4 +29,5 @@ DROPTORT_RECORD_FIELD(failed, "fl", int, e.failed, csv_none, "starts whose simul
 DROPTORT_RECORD_FIELD(hash, "h", std::uint64_t, hash, csv_none, "FNV-1a hash of the candidate's coordinates: a resume checks it")
 DROPTORT_RECORD_FIELD(touched_grains, "tg", std::vector<int>, e.touched_grains, csv_none, "grains the starts touched, ascending")
 DROPTORT_RECORD_FIELD(replayed, "", bool, replayed, csv_none, "served from a checkpoint instead of simulated")
+DROPTORT_RECORD_FIELD(shortcut, "sc", std::string, e.shortcut, csv_text, "work the optimizer's decisions did not need (infeasible candidates of fitness 0 only): empty, none; stopped, its droplets stopped once a failed start, or more stuck ones than max_stuck_fraction allows, decided it, so value, tortuosity, stuck_fraction, failed and touched_grains count only the starts that ended by that step and steps adds that step for each other start; skipped, not simulated, its porosity out of the band decided it, so status is porosity and value, tortuosity, stuck_fraction and steps are 0 (docs/formats.md#search-trace)")
 #undef DROPTORT_RECORD_FIELD
