@@ -5,7 +5,7 @@
 /// enforces the budget. Results never depend on thread count or scheduling: a batch is
 /// simulated in parallel but accounted for in candidate order.
 ///
-/// Exact savings (docs/contributing.md\#exact-savings). A batch's droplets are pooled over
+/// Exact savings (docs/contributing.md, Exact savings). A batch's droplets are pooled over
 /// every thread (Objective::evaluate_batch, simulate_droplet_groups): blocks of every
 /// candidate side by side, a thread that runs out of work taking half of a running block, so
 /// that a batch does not wait for its slowest candidate on one thread. An optimizer declares
@@ -37,7 +37,7 @@ struct Improvement {
     Evaluation e;
 };
 
-/// The exact savings of the evaluation path (docs/contributing.md#exact-savings), every one on
+/// The exact savings of the evaluation path (docs/contributing.md, Exact savings), every one on
 /// by default. None changes a decision or best.json; tests and the bench turn them off one by
 /// one to show it, and to measure what each saves.
 struct ExactSavings {
