@@ -328,6 +328,13 @@ TEST(BatchKernel, RecordingsTakeTheScalarPath) {
 
 // Scenes of the default parameters, pooled into one call: every droplet equals the scalar
 // kernel's, with and without compact paths, on 1 and 2 threads and every lane width.
+// The sanitizer suite (at about a tenth of the speed) pools on two threads at 8 and 32 lanes only.
+#ifdef DROPTORT_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(BatchKernel, PooledGroupsEqualTheScalarKernelBitForBit) {
     std::vector<Scene> pooled;
     for (const Scene& sc : scenes())
@@ -342,8 +349,10 @@ TEST(BatchKernel, PooledGroupsEqualTheScalarKernelBitForBit) {
             ref.push_back(scalar_results(sc));
         }
         for (int threads : {1, 2}) {
+            if (kSanitized && threads == 1) continue;  // two threads: the splits too
             tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
             for (int lanes : {8, 16, 32}) {
+                if (kSanitized && lanes == 16) continue;  // every width's kernel: the test above
                 std::vector<DropletGroup> groups;
                 for (const Scene& sc : pooled) groups.push_back({&sc.medium, sc.starts, {}});
                 SimOptions o;

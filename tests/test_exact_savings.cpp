@@ -28,10 +28,15 @@ namespace {
 
 using nlohmann::json;
 
+// The sanitizer suite (at about a tenth of the speed) runs the periodic medium only, with every
+// saving at once (on one and two threads); the release suite also runs each saving alone, and
+// the walls medium.
 #ifdef DROPTORT_SANITIZED
 constexpr long kEvaluations = 30;
+constexpr bool kFullGrid = false;
 #else
 constexpr long kEvaluations = 48;
+constexpr bool kFullGrid = true;
 #endif
 
 struct Outcome {
@@ -102,6 +107,7 @@ ExactSavings none() {
 // Each saving on its own (the shortcuts need the pooled path, so they come with it), then all.
 std::vector<std::pair<std::string, ExactSavings>> variants() {
     std::vector<std::pair<std::string, ExactSavings>> v;
+    if (!kFullGrid) return {{"all", ExactSavings{}}};
     ExactSavings s = none();
     s.pooled = true;
     v.push_back({"pooled", s});
@@ -192,6 +198,7 @@ std::map<std::string, long> shortcuts_taken(const Outcome& o) {
 std::vector<Case> cases() {
     std::vector<Case> v;
     for (const std::string medium : {"periodic", "walls"}) {
+        if (!kFullGrid && medium == "walls") continue;
         // Ramp search: 16 samples, 2 elites refined with 12 evaluations each, then the polish.
         v.push_back({"ramp-search", {{"batch", 4}, {"samples", 16}, {"elites", 2}, {"refine", 12}}, medium, small_robust()});
         v.push_back({"path-guided", {{"batch", 4}}, medium, small_robust()});

@@ -142,6 +142,12 @@ TEST_F(StructureSearch, BestJsonReplaysBitForBit) {
 
 TEST_F(StructureSearch, KilledRunsResumeToTheUninterruptedResult) {
     for (const Method& m : methods()) {
+#ifdef DROPTORT_SANITIZED
+        // Under the sanitizers the default method and an encoded pagmo one: a resume replays the
+        // checkpoint through the same evaluator for every method, and every method's own code
+        // runs under them in the tests above.
+        if (m.name != "ramp-search" && m.name != "chains-cmaes") continue;
+#endif
         SCOPED_TRACE(m.name);
         const long budget = 80 / kShrink;
         const std::string cfg = config(m, budget);
