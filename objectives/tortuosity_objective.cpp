@@ -147,7 +147,7 @@ Evaluation TortuosityObjective::tally(const Medium& m, const std::vector<Droplet
                                       const std::vector<std::uint8_t>* ended, long cut_steps) const {
     Evaluation e;
     e.porosity = m.porosity;
-    e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
+    e.violation = violation_of(m.porosity);
     int stuck = 0, exited = 0;
     double sum_exited = 0.0;
     double sum = 0.0;  // stuck starts count as stuck_value, failed ones as 0; in start order
@@ -204,7 +204,7 @@ std::optional<Evaluation> TortuosityObjective::before_simulation(Medium& m) cons
         Evaluation e;
         e.status = "gap";
         e.porosity = m.porosity;
-        e.violation = std::max(0.0, std::abs(m.porosity - phi0_) - settings_.porosity_tolerance);
+        e.violation = violation_of(m.porosity);
         return e;
     }
     return std::nullopt;
@@ -234,7 +234,7 @@ std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std:
                 continue;
             }
             const double phi = media[i].porosity;
-            const double violation = std::max(0.0, std::abs(phi - phi0_) - settings_.porosity_tolerance);
+            const double violation = violation_of(phi);
             if (reject && violation > 0.0 && ((phi < phi0_ && sc.skip_below_band) || (phi > phi0_ && sc.skip_above_band))) {
                 Evaluation& e = out[i];
                 e.porosity = phi;

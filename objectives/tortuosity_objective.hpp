@@ -5,6 +5,8 @@
 /// x0 + ε u_k, offsets u_k drawn once per search: common random numbers), optionally with M
 /// more starts spread over the whole top width (x = (k + v_k) W / M), so that a layout which
 /// traps the droplets entering elsewhere than the middle pays for it in the search.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -89,6 +91,10 @@ private:
                      long cut_steps) const;
     // What evaluate() decides before any droplet (non-finite grains, the gap), or nothing.
     std::optional<Evaluation> before_simulation(Medium& m) const;
+    /// How far a porosity lies outside the band phi0 +- porosity_tolerance (0 inside it).
+    double violation_of(double porosity) const {
+        return std::max(0.0, std::abs(porosity - phi0_) - settings_.porosity_tolerance);
+    }
 
     Medium base_;
     SimParams params_;

@@ -146,24 +146,21 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
     if (!savings_.stop_decided) sc.stop_at_failure = sc.stop_at_stuck = false;
     if (!savings_.skip_decided) sc.skip_below_band = sc.skip_above_band = false;
     if (!savings_.recorded_paths) sc.path_every = 0;
+    // The candidates to simulate (not served), and where each stands in the batch.
+    std::vector<const std::vector<double>*> todo;
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < n; ++i)
+        if (!served[i]) {
+            todo.push_back(&batch[i]);
+            at.push_back(i);
+        }
     if (farm_) {
-        std::vector<const std::vector<double>*> todo;
-        for (std::size_t i = 0; i < n; ++i)
-            if (!served[i]) todo.push_back(&batch[i]);
         EvaluationShortcuts remote = sc;
         remote.path_every = 0;  // a farm records no paths
         std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo, remote);
         if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
-        for (std::size_t i = 0, k = 0; i < n; ++i)
-            if (!served[i]) fresh[i] = std::move(done[k++]);
+        for (std::size_t j = 0; j < at.size(); ++j) fresh[at[j]] = std::move(done[j]);
     } else if (savings_.pooled) {
-        std::vector<const std::vector<double>*> todo;
-        std::vector<std::size_t> at;
-        for (std::size_t i = 0; i < n; ++i)
-            if (!served[i]) {
-                todo.push_back(&batch[i]);
-                at.push_back(i);
-            }
         std::vector<std::vector<std::vector<PathPoint>>> paths;
         std::vector<Evaluation> done =
             todo.empty() ? std::vector<Evaluation>{} : objective_.evaluate_batch(todo, sc, sc.path_every > 0 ? &paths : nullptr);
