@@ -236,4 +236,93 @@ nlohmann::json EncodedObjective::settings() const {
     return j;
 }
 
+SwitchbackBox switchback_box(double height) {
+    return {{0.5 * height, 0.0, 0.8, 0.05, 0.0, 0.0}, {height, 0.3, 1.4, 0.45, 1.0, 1.0}};
+}
+
+namespace {
+
+// The fewest trailing grains of 'order' hidden under its first that bring the layout's porosity
+// to 'floor' (the ramps' repair for one chain): hiding a grain inside an equal one never adds
+// area, so the porosity does not decrease with the count and bisection finds it.
+std::vector<double> hide_trailing(const Medium& base, std::vector<double> x, std::size_t visible, double floor) {
+    const auto hidden = [&](std::size_t k) {
+        std::vector<double> h = x;
+        for (std::size_t g = visible - std::min(k, visible - 1); g < visible; ++g) {
+            h[2 * g] = h[0];
+            h[2 * g + 1] = h[1];
+        }
+        return h;
+    };
+    const auto porosity = [&](const std::vector<double>& h) { return measured_porosity(with_layout(base, h)); };
+    if (!(porosity(x) < floor)) return x;
+    std::size_t lo = 0, hi = visible > 0 ? visible - 1 : 0;
+    if (porosity(hidden(hi)) < floor) return hidden(hi);
+    while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (porosity(hidden(mid)) < floor ? lo : hi) = mid;
+    }
+    return hidden(hi);
+}
+
+}  // namespace
+
+std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
+                                       double min_gap) {
+    const std::size_t n = base.grains.size();
+    const double W = base.domain.width;
+    const double y0 = p[0], slope = p[1], spacing = p[2], gap = p[3] * W;
+    // Lays every grain with 'drop' between the legs; returns the turns and the last grain's
+    // clearance above the bottom (negative: it is below). Where the legs turn does not depend on
+    // the drop, so a first pass with none measures the height the legs leave free.
+    std::vector<double> x(2 * n);
+    const auto lay = [&](double drop, int& turns) {
+        bool right = p[5] < 0.5;
+        double px = 0.0, py = 0.0;
+        turns = 0;
+        for (std::size_t g = 0; g < n; ++g) {
+            const double r = base.grains[g].r;
+            if (g == 0) {
+                px = right ? r : W - r;
+                py = y0;
+            } else {
+                const double touching = base.grains[g - 1].r + r;
+                const double d = min_gap > 0.0 ? std::max(spacing * touching, touching + min_gap) : spacing * touching;
+                const double nx = px + (right ? 1.0 : -1.0) * d * std::cos(slope);
+                if (right ? nx + r > W - gap : nx - r < gap) {
+                    // The next leg: against the wall this one ran towards, below this one's end.
+                    right = !right;
+                    px = right ? r : W - r;
+                    py -= touching + std::max(drop, min_gap);  // clear of the leg above, by min_gap too
+                    ++turns;
+                } else {
+                    px = nx;
+                    py -= d * std::sin(slope);
+                }
+            }
+            x[2 * g] = px;
+            x[2 * g + 1] = py;
+        }
+        return n > 0 ? py - base.grains[n - 1].r : 0.0;
+    };
+    int turns = 0;
+    const double free = lay(0.0, turns);
+    // (1 - 1e-9): with the whole free height taken the last grain stays on, not under, the bottom.
+    lay(turns > 0 && free > 0.0 ? p[4] * (1.0 - 1e-9) * free / turns : 0.0, turns);
+    // Grains below the bottom (the legs did not fit): hidden under the first, where they add no
+    // area; the ones after the first such grain too, so that the visible ones are a prefix.
+    std::size_t visible = n;
+    for (std::size_t g = 1; g < n; ++g)
+        if (x[2 * g + 1] < base.grains[g].r) {
+            visible = g;
+            break;
+        }
+    for (std::size_t g = visible; g < n; ++g) {
+        x[2 * g] = x[0];
+        x[2 * g + 1] = x[1];
+    }
+    if (min_gap > 0.0 || visible == 0) return x;
+    return hide_trailing(base, std::move(x), visible, porosity_floor);
+}
+
 }  // namespace droptort

@@ -70,6 +70,32 @@ std::vector<double> decode_chains(const Medium& base, int chains, std::span<cons
 // grains of a ramp keep at least that surface gap and no grain is hidden.
 std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const double> p, double porosity_floor,
                                  double min_gap = 0.0);
+// A switchback for media with side walls: the given grains, in index order, laid as legs from wall
+// to wall, each downhill toward the other wall and ending `gap` short of it; the next leg starts
+// against that wall, below the end of the one above, and runs back. A droplet rolling off a leg's
+// end falls through the opening onto the next leg and rolls the other way: ramps that alternate
+// direction and hand the droplet down. Six parameters, in this order (switchback_box: the ranges
+// random samples are drawn from):
+//   y0       the first leg's start height, in [H/2, H]
+//   slope    each leg's downhill angle, in [0, 0.3] radians
+//   spacing  centre distance of consecutive grains over the sum of their radii, in [0.8, 1.4]
+//   gap      the opening left at a leg's end, a fraction of the width, in [0.05, 0.45]
+//   drop     the share of the height the legs leave free below them that goes between them (a
+//            leg starts a grain's diameter plus drop x free / turns below the one above), in [0, 1]
+//   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
+// Where the legs turn does not depend on the drop, so the free height is measured by laying them
+// once without it. Grains that still go below the bottom (the legs do not fit) are hidden under
+// the first grain, and the ones after them too; the porosity is then repaired as the ramps' is
+// (the fewest trailing visible grains hidden under the first, by bisection), unless min_gap > 0:
+// then consecutive grains and legs keep at least that surface gap and nothing more is hidden.
+inline constexpr int kSwitchbackParameters = 6;
+struct SwitchbackBox {
+    double lo[kSwitchbackParameters], hi[kSwitchbackParameters];
+};
+SwitchbackBox switchback_box(double height);
+std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
+                                       double min_gap = 0.0);
+
 // The repair's floor for an objective over base's full layout: the lowest porosity its
 // constraint accepts (the start's minus the tolerance; read off constraint() at the start).
 double ramp_porosity_floor(const Objective& objective, const Medium& base);

@@ -25,6 +25,9 @@ const SettingsTable<RampSearchSettings>& ramp_search_table() {
         t.real("ramp_step", &S::step, open_closed(0.0, 1.0),
                "phase 2: each ramp parameter moves uniformly in +-ramp_step x its box width");
         t.integer("patience", &S::patience, 1, 1000, "phase 2: iterations without improvement before ramp_step halves");
+        t.real("switchbacks", &S::switchbacks, closed(0.0, 1.0),
+               "phase 1, media with side walls: the share of samples that are switchbacks (legs from wall to wall, "
+               "alternating direction) instead of ramps");
         t.boolean("interleave", &S::interleave,
                   "phases 1 and 2 in elites rounds (a share of the samples, then the best one not refined yet is "
                   "refined); false: every sample first, then the elites best refined");
@@ -43,7 +46,9 @@ OptimizerSpec ramp_search_spec() {
         "droplet furthest are coherent (ramps it rolls along, wound around the periodic box), and a coordinate-wise "
         "search almost never assembles them; among random layouts of the ramps encoding (straight downhill chains of "
         "the given grains, the porosity repaired by hiding grains under a ramp's head) a few in a thousand already "
-        "are. Phase 1 samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
+        "are. Between side walls, where a ramp cannot wind around the box, a share `switchbacks` of the samples are "
+        "switchbacks instead: legs from wall to wall that alternate direction and hand the droplet down. Phase 1 "
+        "samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
         "(accept-if-better, the step halved after `patience` idle iterations); phase 3, the path-guided search over "
         "the grains themselves, takes what is left of the budget. The phases' sizes are settings, not shares of the "
         "budget, so that a search resumed with a larger budget continues the one it was.",
@@ -58,6 +63,9 @@ namespace {
 // Streams of phases 1 and 2, far from the polish's (which start at 1).
 constexpr std::uint64_t kSampleStreams = 3ull << 61;
 constexpr std::uint64_t kRefineStreams = 5ull << 60;
+// Whether sample i is a switchback: its own stream, so that the ramp samples do not depend on
+// the share.
+constexpr std::uint64_t kKindStreams = 7ull << 60;
 
 // The encoding's parameters of R ramps with their box (objectives/chain_encoding.hpp).
 struct RampBox {
@@ -65,6 +73,10 @@ struct RampBox {
 };
 RampBox ramp_box(int ramps, double width, double height) {
     RampBox b;
+    if (ramps == 0) {  // a switchback
+        const SwitchbackBox s = switchback_box(height);
+        return {{s.lo, s.lo + kSwitchbackParameters}, {s.hi, s.hi + kSwitchbackParameters}};
+    }
     for (int c = 0; c < ramps; ++c) {
         b.lo.insert(b.lo.end(), {0.0, 0.0, -std::numbers::pi, 0.5, 0.0});
         b.hi.insert(b.hi.end(), {width, height, 0.0, 1.5, 1.0});
@@ -72,7 +84,7 @@ RampBox ramp_box(int ramps, double width, double height) {
     return b;
 }
 
-// A candidate of phase 1 or 2: its ramp count, parameters and decoded layout.
+// A candidate of phase 1 or 2: its ramp count (0: a switchback), parameters and decoded layout.
 struct Ramps {
     int count = 0;
     std::vector<double> p;
@@ -101,7 +113,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
         for (const GrainCoords& g : grains) base.grains.push_back({space.start[g.cx], space.start[g.cy], g.r});
         const double porosity_floor = ramp_porosity_floor(ev.objective(), base);
         const auto decode = [&](Ramps& c) {
-            const std::vector<double> xy = decode_ramps(base, c.count, c.p, porosity_floor, ev.objective().min_gap());
+            const double gap = ev.objective().min_gap();
+            const std::vector<double> xy = c.count == 0 ? decode_switchbacks(base, c.p, porosity_floor, gap)
+                                                        : decode_ramps(base, c.count, c.p, porosity_floor, gap);
             c.layout = space.start;
             for (std::size_t g = 0; g < grains.size(); ++g) {
                 c.layout[grains[g].cx] = xy[2 * g];
@@ -132,9 +146,16 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 for (; batch.size() < K && i < to; ++i) {
                     RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
                     Ramps c;
-                    c.count = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
+                    const bool switchback = !base.domain.periodic_x && s_.switchbacks > 0.0 &&
+                                            RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() <
+                                                s_.switchbacks;
+                    c.count = switchback ? 0 : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
                     const RampBox box = ramp_box(c.count, base.domain.width, height);
                     for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
+                    if (switchback) {
+                        batch.push_back(std::move(c));
+                        continue;
+                    }
                     double total = 0.0;  // every grain taken: the weights scaled to sum 1
                     for (int r = 0; r < c.count; ++r) total += c.p[static_cast<std::size_t>(r * kRampParameters + 4)];
                     for (int r = 0; r < c.count; ++r) {

@@ -210,6 +210,30 @@ TEST_F(StructureSearch, PathGuidedMapElitesBeamAndRampSearchImproveTheHeldOutTOf
     }
 }
 
+TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
+    const auto ramps = [&](double share) {
+        return Method{"ramps-sb" + std::to_string(static_cast<int>(share * 10)),
+                      R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, "switchbacks": )" +
+                          std::to_string(share) + "}"};
+    };
+    // Periodic sides: the share changes nothing.
+    ASSERT_EQ(run(search("p0", config(ramps(0.0), 24))).code, 0);
+    ASSERT_EQ(run(search("p5", config(ramps(0.5), 24))).code, 0);
+    EXPECT_EQ(trace("p0"), trace("p5"));
+    // Side walls: half the samples are switchbacks, the same on 1 and 2 threads.
+    ASSERT_EQ(run("generate --porosity 0.8 --walls --seed 2 --out " + path("w.json")).code, 0);
+    const auto walls = [&](const std::string& out, double share, const std::string& threads) {
+        return "search --quiet --medium " + path("w.json") + " --config " + config(ramps(share), 24) + " --out " +
+               path(out) + " --threads " + threads;
+    };
+    ASSERT_EQ(run(walls("w0", 0.0, "2")).code, 0);
+    ASSERT_EQ(run(walls("w5", 0.5, "1")).code, 0);
+    ASSERT_EQ(run(walls("w5b", 0.5, "2")).code, 0);
+    EXPECT_NE(trace("w0"), trace("w5"));
+    EXPECT_EQ(trace("w5"), trace("w5b"));
+    EXPECT_EQ(best("w5")["medium"], best("w5b")["medium"]);
+}
+
 TEST_F(StructureSearch, MapElitesExportsItsArchive) {
     const Method& m = methods()[1];
     ASSERT_EQ(run(search("me", config(m, 80))).code, 0) << slurp(path("stderr"));
@@ -244,6 +268,8 @@ TEST_F(StructureSearch, BadSettingsNameTheField) {
     expect_one_line_error(run(search("x", path("s.json"))), "optimizer_settings.max_ramps: must be an integer in [1, 64]");
     write("t.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"ramp_step": 2}})");
     expect_one_line_error(run(search("x", path("t.json"))), "optimizer_settings.ramp_step: must be in (0, 1]");
+    write("w.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"switchbacks": 1.5}})");
+    expect_one_line_error(run(search("x", path("w.json"))), "optimizer_settings.switchbacks: must be in [0, 1]");
     write("e.json", R"({"encoding": {"kind": "spiral"}})");
     expect_one_line_error(run(search("x", path("e.json"))), "encoding.kind: must be \"none\", \"chains\" or \"ramps\"");
     write("c.json", R"({"encoding": {"kind": "chains", "chains": 500}})");
@@ -415,6 +441,79 @@ TEST(RampEncoding, RepairsThePorosityByHidingTheRampsTailUnderItsHead) {
     for (std::size_t g = 0; g < m.grains.size(); ++g) EXPECT_EQ(z[2 * g], m.grains[g].x);
     const std::vector<double> all = decode_ramps(m, 1, p, 0.0);
     for (std::size_t g = 1; g < m.grains.size(); ++g) EXPECT_FALSE(all[2 * g] == all[0] && all[2 * g + 1] == all[1]) << g;
+}
+
+// n equal grains of radius r in the unit box with side walls.
+Medium walls_medium(int n, double r) {
+    Medium m;
+    m.domain.periodic_x = false;
+    for (int i = 0; i < n; ++i) m.grains.push_back({0.5, 0.5, r});
+    return m;
+}
+
+TEST(SwitchbackEncoding, LaysLegsFromWallToWallThatAlternateAndUseTheFreeHeight) {
+    const Medium m = walls_medium(30, 0.05);
+    // From the left wall at y = 0.9, 0.1 rad downhill, touching grains, a leg ending 0.2 short of
+    // the far wall; drop share 1: the legs spread over the whole free height.
+    const std::vector<double> p = {0.9, 0.1, 1.0, 0.2, 1.0, 0.0};
+    const std::vector<double> x = decode_switchbacks(m, p, 0.0);
+    ASSERT_EQ(x.size(), 60u);
+    EXPECT_DOUBLE_EQ(x[0], 0.05);
+    EXPECT_DOUBLE_EQ(x[1], 0.9);
+    int legs = 1;
+    bool right = true;
+    for (std::size_t g = 1; g < 30; ++g) {
+        const double dx = x[2 * g] - x[2 * g - 2], dy = x[2 * g + 1] - x[2 * g - 1];
+        if (dy < -0.05) {  // a new leg: against the wall the last one ran towards, and below it
+            ++legs;
+            right = !right;
+            EXPECT_DOUBLE_EQ(x[2 * g], right ? 0.05 : 0.95) << g;
+            EXPECT_LT(dy, -0.1) << g;  // by more than a grain's diameter: the drop share is 1
+        } else {  // along the leg: touching, 0.1 rad downhill, toward the far wall
+            EXPECT_NEAR(std::hypot(dx, dy), 0.1, 1e-12) << g;
+            EXPECT_NEAR(dy / std::abs(dx), -std::tan(0.1), 1e-12) << g;
+            EXPECT_EQ(dx > 0.0, right) << g;
+        }
+        // A leg ends 'gap' short of the wall it runs towards: the droplet falls through there.
+        if (right) EXPECT_LE(x[2 * g] + 0.05, 1.0 - 0.2 + 1e-12) << g;
+        else EXPECT_GE(x[2 * g] - 0.05, 0.2 - 1e-12) << g;
+        EXPECT_GE(x[2 * g + 1], 0.05 - 1e-12) << g;  // nothing hidden: every grain above the bottom
+    }
+    EXPECT_GE(legs, 3);
+    EXPECT_NEAR(x[59], 0.05, 1e-9);  // the last grain on the bottom: all the free height used
+    // Side 1 mirrors the layout; drop share 0 stacks the legs a grain's diameter apart.
+    std::vector<double> q = p;
+    q[5] = 1.0;
+    const std::vector<double> mirrored = decode_switchbacks(m, q, 0.0);
+    for (std::size_t g = 0; g < 30; ++g) {
+        EXPECT_NEAR(mirrored[2 * g], 1.0 - x[2 * g], 1e-12) << g;
+        EXPECT_EQ(mirrored[2 * g + 1], x[2 * g + 1]) << g;
+    }
+    q[4] = 0.0;
+    EXPECT_GT(decode_switchbacks(m, q, 0.0)[59], 0.3);
+}
+
+TEST(SwitchbackEncoding, HidesWhatDoesNotFitAndKeepsTheMinimumGap) {
+    const Medium m = walls_medium(30, 0.05);
+    // Steep legs from low down: the layout runs below the bottom, and those grains (and the
+    // ones after them) sit on the first grain.
+    const std::vector<double> p = {0.5, 0.3, 1.0, 0.2, 0.0, 0.0};
+    const std::vector<double> x = decode_switchbacks(m, p, 0.0);
+    std::size_t visible = 1;
+    while (visible < 30 && !(x[2 * visible] == x[0] && x[2 * visible + 1] == x[1])) ++visible;
+    ASSERT_LT(visible, 30u);
+    ASSERT_GT(visible, 5u);
+    for (std::size_t g = 0; g < visible; ++g) EXPECT_GE(x[2 * g + 1], 0.05) << g;
+    for (std::size_t g = visible; g < 30; ++g) {
+        EXPECT_EQ(x[2 * g], x[0]) << g;
+        EXPECT_EQ(x[2 * g + 1], x[1]) << g;
+    }
+    // A minimum gap: overlapping spacing raised to it, legs kept apart by it; nothing hidden.
+    const double gap = 0.0065;
+    const std::vector<double> g = decode_switchbacks(m, std::vector<double>{0.95, 0.05, 0.8, 0.15, 0.0, 0.0}, 0.0, gap);
+    for (std::size_t a = 0; a < 30; ++a)
+        for (std::size_t b = a + 1; b < 30; ++b)
+            EXPECT_GE(std::hypot(g[2 * a] - g[2 * b], g[2 * a + 1] - g[2 * b + 1]) - 0.1, gap - 1e-12) << a << " " << b;
 }
 
 }  // namespace
