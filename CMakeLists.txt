@@ -57,9 +57,11 @@ function(droptort_optimize_when_sanitized target)
   endif()
 endfunction()
 if(DROPTORT_FUZZ)
-  # Coverage instrumentation for every library, so the fuzzers see inside the loaders.
+  # Coverage instrumentation for the libraries, so the fuzzers see inside the loaders; not for the
+  # simulation and the searches, which no fuzz target reaches (fuzz/coverage_ignorelist.txt).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=undefined
+                      -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/fuzz/coverage_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
