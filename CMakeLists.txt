@@ -56,6 +56,15 @@ function(droptort_optimize_when_sanitized target)
     target_compile_options(${target} PRIVATE -O1)
   endif()
 endfunction()
+# The glue (the command line, its outputs, the Python bindings, the tests) runs for a negligible
+# share of any job (the simulation and the searches are core, objectives and search) but is most
+# of the release build's compile time: in release it is compiled at -O1, whose back end is about a
+# third faster. IEEE semantics and -ffp-contract=off hold at every level: no result's bits change.
+function(droptort_glue target)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
 if(DROPTORT_FUZZ)
   # Coverage instrumentation for the libraries, so the fuzzers see inside the loaders; not for the
   # simulation and the searches, which no fuzz target reaches (fuzz/coverage_ignorelist.txt).

@@ -20,6 +20,7 @@ add_library(droptort_experiments STATIC
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(droptort_experiments PUBLIC droptort_search CLI11::CLI11 PkgConfig::CAIRO Eigen3::Eigen)
 droptort_precompile(droptort_experiments <CLI/CLI.hpp>)
+droptort_glue(droptort_experiments)
 if(DROPTORT_MPI)
   target_link_libraries(droptort_experiments PUBLIC MPI::MPI_CXX)
   target_compile_definitions(droptort_experiments PRIVATE DROPTORT_MPI=1)
@@ -27,6 +28,7 @@ endif()
 
 add_executable(droptort cli/main.cpp)
 target_link_libraries(droptort PRIVATE droptort_experiments)
+droptort_glue(droptort)
 
 if(DROPTORT_BUILD_BENCH)
   add_subdirectory(bench)

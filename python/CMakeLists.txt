@@ -20,6 +20,7 @@ set(package_dir "${CMAKE_BINARY_DIR}/python/droptort")
 # NO_EXTRAS: no LTO or stripping of its own, so the module runs the very objects the CLI links.
 pybind11_add_module(_droptort NO_EXTRAS droptort_module.cpp search_bindings.cpp)
 target_link_libraries(_droptort PRIVATE droptort_experiments)
+droptort_glue(_droptort)
 target_include_directories(_droptort PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(_droptort PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${package_dir}")
 

@@ -6,6 +6,7 @@ add_executable(droptort_tests
   test_presets.cpp test_session.cpp test_atlas.cpp test_exact_savings.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
 droptort_precompile(droptort_tests <gtest/gtest.h>)
+droptort_glue(droptort_tests)
 target_compile_definitions(droptort_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
   DROPTORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # test_presets reads the committed presets
 add_dependencies(droptort_tests droptort)
@@ -26,6 +27,7 @@ if(DROPTORT_MPI AND NOT DROPTORT_SANITIZE AND NOT DROPTORT_FUZZ AND MPIEXEC_EXEC
   target_compile_definitions(droptort_mpi_tests PRIVATE DROPTORT_EXE="$<TARGET_FILE:droptort>"
                              DROPTORT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(droptort_mpi_tests droptort)
+  droptort_glue(droptort_mpi_tests)
   gtest_discover_tests(droptort_mpi_tests DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -38,4 +40,5 @@ endif()
 
 add_executable(droptort_alloc_tests test_allocations.cpp)
 target_link_libraries(droptort_alloc_tests PRIVATE droptort_core GTest::gtest_main)
+droptort_glue(droptort_alloc_tests)
 gtest_discover_tests(droptort_alloc_tests DISCOVERY_TIMEOUT 60)
