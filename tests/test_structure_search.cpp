@@ -216,14 +216,15 @@ TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
                       R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, "switchbacks": )" +
                           std::to_string(share) + "}"};
     };
+    const long budget = 24 / kShrink;  // 8 under the sanitizers: samples only
     // Periodic sides: the share changes nothing.
-    ASSERT_EQ(run(search("p0", config(ramps(0.0), 24))).code, 0);
-    ASSERT_EQ(run(search("p5", config(ramps(0.5), 24))).code, 0);
+    ASSERT_EQ(run(search("p0", config(ramps(0.0), budget))).code, 0);
+    ASSERT_EQ(run(search("p5", config(ramps(0.5), budget))).code, 0);
     EXPECT_EQ(trace("p0"), trace("p5"));
     // Side walls: half the samples are switchbacks, the same on 1 and 2 threads.
     ASSERT_EQ(run("generate --porosity 0.8 --walls --seed 2 --out " + path("w.json")).code, 0);
     const auto walls = [&](const std::string& out, double share, const std::string& threads) {
-        return "search --quiet --medium " + path("w.json") + " --config " + config(ramps(share), 24) + " --out " +
+        return "search --quiet --medium " + path("w.json") + " --config " + config(ramps(share), budget) + " --out " +
                path(out) + " --threads " + threads;
     };
     ASSERT_EQ(run(walls("w0", 0.0, "2")).code, 0);

@@ -59,7 +59,11 @@ TEST(UnionArea, RandomMediumAgreesWithMonteCarlo) {
         s.radius_max = 0.08;
         const Medium m = generate_medium(s);
         RandomStream rng(99, seed);
+#ifdef DROPTORT_SANITIZED
+        const int n = 200'000;  // this loop is the test's own code, at -O0 there; the bound scales
+#else
         const int n = 2'000'000;
+#endif
         long inside = 0;
         for (int k = 0; k < n; ++k) {
             const double x = rng.uniform(), y = rng.uniform();
