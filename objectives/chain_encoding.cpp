@@ -86,6 +86,12 @@ std::vector<std::size_t> chain_counts(std::size_t n, int chains, int per_chain, 
     return count;
 }
 
+// Centre distance of consecutive grains whose radii sum to 'touching': 'spacing' times it, raised
+// so that their surfaces keep at least min_gap apart when min_gap > 0.
+double centre_distance(double spacing, double touching, double min_gap) {
+    return min_gap > 0.0 ? std::max(spacing * touching, touching + min_gap) : spacing * touching;
+}
+
 // Lays count[c] consecutive grains (from grain 'first' on, in index order) along each chain;
 // q(c) gives chain c's x, y, angle, spacing and bend. The other grains keep their given place.
 // Returns the layout; 'first_of' receives each chain's first grain index.
@@ -108,7 +114,7 @@ std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t
         for (std::size_t k = 0; k < count[c]; ++k, ++g) {
             if (k > 0) {
                 const double touching = base.grains[g - 1].r + base.grains[g].r;
-                const double d = min_gap > 0.0 ? std::max(spacing * touching, touching + min_gap) : spacing * touching;
+                const double d = centre_distance(spacing, touching, min_gap);
                 px += d * std::cos(dir);
                 py += d * std::sin(dir);
                 dir += bend;
@@ -120,6 +126,43 @@ std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t
         }
     }
     return x;
+}
+
+// The ramps' porosity repair (see the header), for chains of count[c] grains from grain first[c]
+// on in layout x: hide the longest chain's last visible grain under its first, step by step,
+// until the layout covers no more of the box than the floor allows.
+std::vector<double> repair_porosity(const Medium& base, std::vector<double> x, const std::vector<std::size_t>& count,
+                                    const std::vector<std::size_t>& first, double porosity_floor) {
+    // The porosity is the objective's own (with_layout wraps and reflects as the objective does).
+    // Hiding a grain inside an equal one never adds area, so the porosity after k steps does not
+    // decrease with k, and the fewest steps are found by bisection (a fine medium has hundreds
+    // of grains); with unequal radii the bisection still ends at a step count that meets the
+    // floor. Non-finite parameters are left for the objective to reject.
+    const auto hidden = [&](std::size_t k) {
+        std::vector<std::size_t> visible = count;
+        std::vector<double> h = x;
+        for (std::size_t step = 0; step < k; ++step) {
+            const std::size_t c =
+                static_cast<std::size_t>(std::max_element(visible.begin(), visible.end()) - visible.begin());
+            if (visible[c] <= 1) break;  // every chain is one grain: nothing more to hide
+            --visible[c];
+            const std::size_t g = first[c] + visible[c], head = first[c];
+            h[2 * g] = h[2 * head];
+            h[2 * g + 1] = h[2 * head + 1];
+        }
+        return h;
+    };
+    const auto porosity = [&](const std::vector<double>& h) { return measured_porosity(with_layout(base, h)); };
+    const double phi = porosity(x);
+    if (!(phi < porosity_floor)) return x;  // also a NaN: nothing to repair
+    std::size_t lo = 0, hi = 0;  // porosity(hidden(lo)) < floor <= porosity(hidden(hi)), if any
+    for (std::size_t c : count) hi += c;
+    if (porosity(hidden(hi)) < porosity_floor) return hidden(hi);  // as far as hiding goes
+    while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (porosity(hidden(mid)) < porosity_floor ? lo : hi) = mid;
+    }
+    return hidden(hi);
 }
 
 struct ChainGeometry {
@@ -160,39 +203,7 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
     // Grains kept apart cover what the start's cover: no porosity to repair (and a hidden
     // grain would sit on another).
     if (min_gap > 0.0) return x;
-    // The repair (see the header): hide the longest ramp's last visible grain under its first,
-    // step by step, until the layout covers no more of the box than the constraint allows. Its
-    // porosity is the objective's own (with_layout wraps and reflects as the objective does).
-    // Hiding a grain inside an equal one never adds area, so the porosity after k steps does not
-    // decrease with k, and the fewest steps are found by bisection (a fine medium has hundreds
-    // of grains); with unequal radii the bisection still ends at a step count that meets the
-    // floor. Non-finite parameters are left for the objective to reject.
-    const auto hidden = [&](std::size_t k) {
-        std::vector<std::size_t> visible = count;
-        std::vector<double> h = x;
-        for (std::size_t step = 0; step < k; ++step) {
-            const std::size_t c =
-                static_cast<std::size_t>(std::max_element(visible.begin(), visible.end()) - visible.begin());
-            if (visible[c] <= 1) break;  // every ramp is one grain: nothing more to hide
-            --visible[c];
-            const std::size_t g = first[c] + visible[c], head = first[c];
-            h[2 * g] = h[2 * head];
-            h[2 * g + 1] = h[2 * head + 1];
-        }
-        return h;
-    };
-    const auto porosity = [&](const std::vector<double>& h) { return measured_porosity(with_layout(base, h)); };
-    const double phi = porosity(x);
-    if (!(phi < porosity_floor)) return x;  // also a NaN: nothing to repair
-    std::size_t lo = 0, hi = 0;  // porosity(hidden(lo)) < floor <= porosity(hidden(hi)), if any
-    for (std::size_t c : count) hi += c;
-    if (porosity(hidden(hi)) < porosity_floor) return hidden(hi);  // as far as hiding goes
-    while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        (porosity(hidden(mid)) < porosity_floor ? lo : hi) = mid;
-    }
-    x = hidden(hi);
-    return x;
+    return repair_porosity(base, std::move(x), count, first, porosity_floor);
 }
 
 EncodedObjective::EncodedObjective(const Objective& inner, const Medium& base, EncodingSettings s,
@@ -240,33 +251,6 @@ SwitchbackBox switchback_box(double height) {
     return {{0.5 * height, 0.0, 0.8, 0.05, 0.0, 0.0}, {height, 0.3, 1.4, 0.45, 1.0, 1.0}};
 }
 
-namespace {
-
-// The fewest trailing grains of 'order' hidden under its first that bring the layout's porosity
-// to 'floor' (the ramps' repair for one chain): hiding a grain inside an equal one never adds
-// area, so the porosity does not decrease with the count and bisection finds it.
-std::vector<double> hide_trailing(const Medium& base, std::vector<double> x, std::size_t visible, double floor) {
-    const auto hidden = [&](std::size_t k) {
-        std::vector<double> h = x;
-        for (std::size_t g = visible - std::min(k, visible - 1); g < visible; ++g) {
-            h[2 * g] = h[0];
-            h[2 * g + 1] = h[1];
-        }
-        return h;
-    };
-    const auto porosity = [&](const std::vector<double>& h) { return measured_porosity(with_layout(base, h)); };
-    if (!(porosity(x) < floor)) return x;
-    std::size_t lo = 0, hi = visible > 0 ? visible - 1 : 0;
-    if (porosity(hidden(hi)) < floor) return hidden(hi);
-    while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        (porosity(hidden(mid)) < floor ? lo : hi) = mid;
-    }
-    return hidden(hi);
-}
-
-}  // namespace
-
 std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
                                        double min_gap) {
     const std::size_t n = base.grains.size();
@@ -287,7 +271,7 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
                 py = y0;
             } else {
                 const double touching = base.grains[g - 1].r + r;
-                const double d = min_gap > 0.0 ? std::max(spacing * touching, touching + min_gap) : spacing * touching;
+                const double d = centre_distance(spacing, touching, min_gap);
                 const double nx = px + (right ? 1.0 : -1.0) * d * std::cos(slope);
                 if (right ? nx + r > W - gap : nx - r < gap) {
                     // The next leg: against the wall this one ran towards, below this one's end.
@@ -321,8 +305,8 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
         x[2 * g] = x[0];
         x[2 * g + 1] = x[1];
     }
-    if (min_gap > 0.0 || visible == 0) return x;
-    return hide_trailing(base, std::move(x), visible, porosity_floor);
+    if (min_gap > 0.0) return x;  // kept apart: nothing more to hide (see decode_ramps)
+    return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
 }
 
 }  // namespace droptort
