@@ -217,6 +217,8 @@ py::dict progress_dict(const SearchProgress& p) {
     d["seconds"] = p.seconds;
     d["total"] = p.max_evaluations;
     d["max_seconds"] = p.max_seconds;
+    d["cpu_seconds"] = p.cpu_seconds;
+    d["max_cpu_seconds"] = p.max_cpu_seconds;
     return d;
 }
 
@@ -238,7 +240,7 @@ public:
                 given.optimizer = plug->name();
                 given.optimizer_settings = plug->settings();
             }
-            check_same_search(saved, given, "config", " (resume may change only evaluations and seconds)");
+            check_same_search(saved, given, "config", " (resume may change only evaluations, seconds and cpu_seconds)");
         }
         session_ = std::make_unique<SearchSession>(c, std::move(start), std::move(plug));
         if (!out.empty()) {

@@ -118,7 +118,7 @@ nlohmann::json record_to_json(const EvalRecord& r) {
 // Keys of fields added after checkpoints were first written: a line without one (an earlier
 // version's) reads it as its default, so such a checkpoint still resumes.
 namespace {
-bool optional_key(const char* key) { return std::strcmp(key, "sc") == 0; }
+bool optional_key(const char* key) { return std::strcmp(key, "sc") == 0 || std::strcmp(key, "c") == 0; }
 }  // namespace
 
 EvalRecord record_from_json(const nlohmann::json& j, const std::string& where) {

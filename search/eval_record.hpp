@@ -21,6 +21,7 @@ struct EvalRecord {
     int stream = 0;           ///< 0: the main evaluator; k: multi-start run k
     long local = 0;           ///< 1-based evaluation number within its stream
     double wall = 0.0;        ///< seconds since the search started
+    double cpu = 0.0;         ///< the process's CPU seconds since then
     std::uint64_t hash = 0;   ///< of the candidate's coordinates: a replay must see the same ones
     double best = 0.0;        ///< best feasible value after this evaluation (NaN before any)
     bool replayed = false;    ///< served from a checkpoint

@@ -15,6 +15,7 @@ DROPTORT_RECORD_FIELD(evaluation, "i", long, index, csv_int, "1-based evaluation
 DROPTORT_RECORD_FIELD(stream, "s", int, stream, csv_int, "0: the main search; k: multi-start run or island k")
 DROPTORT_RECORD_FIELD(local, "l", long, local, csv_none, "1-based evaluation number within its stream")
 DROPTORT_RECORD_FIELD(wall_seconds, "w", double, wall, csv_fixed3, "seconds since the search started")
+DROPTORT_RECORD_FIELD(cpu_seconds, "c", double, cpu, csv_none, "the process's CPU seconds (all threads) since the search started: a resumed CPU-time budget goes on from it")
 DROPTORT_RECORD_FIELD(value, "v", double, e.value, csv_g17, "the objective's value of the candidate")
 DROPTORT_RECORD_FIELD(best_so_far, "best", double, best, csv_g17, "best feasible value after this evaluation (nan before any)")
 DROPTORT_RECORD_FIELD(fitness, "f", double, e.fitness, csv_g17, "what the optimizer maximises: the value, or a rejected or penalised one")

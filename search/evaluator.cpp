@@ -6,18 +6,40 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 namespace droptort {
 
-Evaluator::Evaluator(const Objective& objective, Budget budget, double wall_offset)
-    : objective_(objective), budget_(budget), t0_(std::chrono::steady_clock::now()), wall_offset_(wall_offset) {}
+namespace {
+// Every thread's CPU time of this process, in seconds.
+double process_cpu_seconds() {
+#ifdef CLOCK_PROCESS_CPUTIME_ID
+    timespec t{};
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) == 0) return static_cast<double>(t.tv_sec) + 1e-9 * t.tv_nsec;
+#endif
+    return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+}  // namespace
+
+Evaluator::Evaluator(const Objective& objective, Budget budget, double wall_offset, double cpu_offset)
+    : objective_(objective),
+      budget_(budget),
+      t0_(std::chrono::steady_clock::now()),
+      wall_offset_(wall_offset),
+      cpu0_(process_cpu_seconds()),
+      cpu_offset_(cpu_offset) {}
 
 double Evaluator::elapsed() const {
     return wall_offset_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
 }
 
-bool Evaluator::over_time() const { return budget_.max_seconds > 0.0 && elapsed() >= budget_.max_seconds; }
+double Evaluator::elapsed_cpu() const { return cpu_offset_ + (process_cpu_seconds() - cpu0_); }
+
+bool Evaluator::over_time() const {
+    return (budget_.max_seconds > 0.0 && elapsed() >= budget_.max_seconds) ||
+           (budget_.max_cpu_seconds > 0.0 && elapsed_cpu() >= budget_.max_cpu_seconds);
+}
 
 bool Evaluator::stopped() const { return !stop_reason().empty(); }
 
@@ -46,6 +68,8 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     Evaluator c(objective_, b, 0.0);
     c.t0_ = t0_;
     c.wall_offset_ = wall_offset_;
+    c.cpu0_ = cpu0_;
+    c.cpu_offset_ = cpu_offset_;
     c.stream_ = stream;
     std::vector<EvalRecord> mine;
     for (const EvalRecord& r : child_replay_)
@@ -92,7 +116,7 @@ void Evaluator::absorb(Evaluator& c) {
 }
 
 void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
-                        bool replayed) {
+                        double cpu, bool replayed) {
     ++count_;
     failed_ += e.failed > 0;
     if (Progress* p = budget_.progress) {
@@ -111,6 +135,7 @@ void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::
     r.stream = stream_;
     r.local = count_;
     r.wall = wall;
+    r.cpu = cpu;
     r.hash = hash;
     r.best = best_ ? best_->e.value : NAN;
     r.replayed = replayed;
@@ -177,10 +202,11 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
                 if (!served[i]) fresh[i] = objective_.evaluate(batch[i]);
         });
     }
-    const double wall = elapsed();
+    const double wall = elapsed(), cpu = elapsed_cpu();
     for (std::size_t i = 0; i < n; ++i) {
         const Evaluation& e = served[i] ? served[i]->e : fresh[i];
-        account(batch[i], e, hashes[i], served[i] ? served[i]->wall : wall, served[i] != nullptr);
+        account(batch[i], e, hashes[i], served[i] ? served[i]->wall : wall, served[i] ? served[i]->cpu : cpu,
+                served[i] != nullptr);
         out[i] = e;
     }
     replay_pos_ = std::min(replay_.size(), replay_pos_ + n);

@@ -53,7 +53,8 @@ class Evaluator {
 public:
     using Sink = std::function<void(const EvalRecord&)>;
 
-    Evaluator(const Objective& objective, Budget budget, double wall_offset = 0.0);
+    /// The offsets: the wall and CPU seconds of an earlier run that this one continues.
+    Evaluator(const Objective& objective, Budget budget, double wall_offset = 0.0, double cpu_offset = 0.0);
 
     const Objective& objective() const { return objective_; }
     const SearchSpace& space() const { return objective_.space(); }
@@ -76,6 +77,7 @@ public:
     long failed() const { return failed_; }
     long remaining() const { return budget_.max_evaluations - count_; }
     double elapsed() const;         ///< seconds since the search started (with the offset)
+    double elapsed_cpu() const;     ///< the process's CPU seconds since then (with the offset)
     const Budget& budget() const { return budget_; }
 
     const std::optional<Improvement>& best() const { return best_; }
@@ -138,7 +140,7 @@ public:
     void absorb(Evaluator& child);
 
 private:
-    void account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
+    void account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall, double cpu,
                  bool replayed);
     /// A child's records wait in an anonymous temporary file until absorb(), so a long
     /// multi-start run keeps no per-evaluation memory.
@@ -152,6 +154,8 @@ private:
     Budget budget_;
     std::chrono::steady_clock::time_point t0_;
     double wall_offset_;
+    double cpu0_;  ///< process_cpu_seconds() at t0_
+    double cpu_offset_;
     int stream_ = 0;
     long count_ = 0;
     long failed_ = 0;

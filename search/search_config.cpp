@@ -31,12 +31,15 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
         JsonObject bo(*b, o.path_of("budget"));
         c.evaluations_given = bo.get("evaluations", c.evaluations);
         bo.get("seconds", c.seconds);
+        bo.get("cpu_seconds", c.cpu_seconds);
         double t;
         if (bo.get("target", t)) c.target = t;
         bo.finish();
         if (c.evaluations < 1 || c.evaluations > 1000000000L)
             throw InputError(bo.path_of("evaluations"), "must be an integer in [1, 1000000000]");
         if (!(c.seconds >= 0.0 && c.seconds <= 1e7)) throw InputError(bo.path_of("seconds"), "must be in [0, 1e7]");
+        if (!(c.cpu_seconds >= 0.0 && c.cpu_seconds <= 1e8))
+            throw InputError(bo.path_of("cpu_seconds"), "must be in [0, 1e8] (0: none)");
     }
     if (const nlohmann::json* r = o.raw("restrict")) {
         JsonObject ro(*r, o.path_of("restrict"));
@@ -54,7 +57,7 @@ SearchConfig search_config_from_json(const nlohmann::json& j, const std::string&
 }
 
 void apply_budget_defaults(SearchConfig& c) {
-    if (c.seconds > 0.0 && !c.evaluations_given) c.evaluations = kUnlimitedEvaluations;
+    if ((c.seconds > 0.0 || c.cpu_seconds > 0.0) && !c.evaluations_given) c.evaluations = kUnlimitedEvaluations;
 }
 
 void resolve_optimizer_settings(SearchConfig& c) {
@@ -73,6 +76,8 @@ nlohmann::json search_config_to_json(const SearchConfig& c) {
                         {"encoding", encoding_settings_to_json(c.encoding)},
                         {"robustness", robustness_settings_to_json(c.robustness)},
                         {"seed", c.seed}};
+    // Written only when set, so that every config without it reads as before.
+    if (c.cpu_seconds > 0.0) j["budget"]["cpu_seconds"] = c.cpu_seconds;
     if (c.target) j["budget"]["target"] = *c.target;
     return j;
 }

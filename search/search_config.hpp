@@ -30,11 +30,13 @@ struct SearchConfig {
     ObjectiveSettings objective;
     std::string optimizer = "ramp-search";  ///< the best measured (results/search/README.md)
     nlohmann::json optimizer_settings = nlohmann::json::object();
-    /// The budget: whichever of evaluations and seconds comes first. A time budget alone
-    /// (seconds > 0, evaluations never given) means no evaluation limit: apply_budget_defaults.
+    /// The budget: whichever of evaluations, seconds and CPU seconds comes first. A time
+    /// budget alone (seconds or cpu_seconds > 0, evaluations never given) means no evaluation
+    /// limit: apply_budget_defaults.
     long evaluations = 3000;
     bool evaluations_given = false;  ///< by the config or a flag (not written: the saved config gives it)
     double seconds = 0.0;         ///< 0: no time limit
+    double cpu_seconds = 0.0;     ///< the process's CPU seconds, all threads (Budget::max_cpu_seconds); 0: none
     std::optional<double> target;
     double restrict_distance = 0.0;  ///< \> 0: only grains within this distance of the start's paths move
     EncodingSettings encoding;       ///< "chains": search over the chain encoding's parameters
@@ -44,7 +46,7 @@ struct SearchConfig {
 
 /// The evaluation budget of a time budget alone: no limit that a search could reach.
 inline constexpr long kUnlimitedEvaluations = 1000000000L;
-/// A time budget with no evaluation budget given: evaluations = kUnlimitedEvaluations.
+/// A time or CPU-time budget with no evaluation budget given: evaluations = kUnlimitedEvaluations.
 void apply_budget_defaults(SearchConfig& c);
 
 /// Parses a config document strictly (unknown keys and wrong types name their path) and

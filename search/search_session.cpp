@@ -58,8 +58,10 @@ SearchProgress SearchSession::progress() const {
     p.resumed = resumed_.load();
     const Evaluator* ev = running_.load();
     p.seconds = ev ? ev->elapsed() : seconds_.load();
+    p.cpu_seconds = ev ? ev->elapsed_cpu() : cpu_seconds_.load();
     p.max_evaluations = config_.evaluations;
     p.max_seconds = config_.seconds;
+    p.max_cpu_seconds = config_.cpu_seconds;
     return p;
 }
 
@@ -69,6 +71,7 @@ SearchOutcome SearchSession::run() {
     Budget budget;
     budget.max_evaluations = config_.evaluations;
     budget.max_seconds = config_.seconds;
+    budget.max_cpu_seconds = config_.cpu_seconds;
     if (config_.target) {
         budget.has_target = true;
         budget.target = *config_.target;
@@ -76,7 +79,8 @@ SearchOutcome SearchSession::run() {
     budget.cancel = &stop_;
     budget.progress = shared_progress_ ? shared_progress_ : &progress_;
     resumed_ = static_cast<long>(resume_.size());
-    Evaluator ev(objective(), budget, resume_.empty() ? 0.0 : resume_.back().wall);
+    Evaluator ev(objective(), budget, resume_.empty() ? 0.0 : resume_.back().wall,
+                 resume_.empty() ? 0.0 : resume_.back().cpu);
     ev.set_replay(std::move(resume_));
     resume_.clear();
     ev.set_farm(farm_);
@@ -92,7 +96,9 @@ SearchOutcome SearchSession::run() {
         o.error = std::current_exception();
     }
     o.wall_seconds = ev.elapsed();
+    o.cpu_seconds = ev.elapsed_cpu();
     seconds_ = o.wall_seconds;
+    cpu_seconds_ = o.cpu_seconds;
     running_ = nullptr;
     o.evaluations = ev.count();
     o.failed = ev.failed();

@@ -57,6 +57,8 @@ struct SearchProgress {
     double seconds = 0.0;      ///< since the search started (a resumed one: since the first run)
     long max_evaluations = 0;  ///< the budget
     double max_seconds = 0.0;  ///< 0: no time limit
+    double cpu_seconds = 0.0;  ///< the process's CPU seconds since the search started (likewise)
+    double max_cpu_seconds = 0.0;  ///< 0: no CPU-time limit
 };
 
 /// What a search found: the best layout, its held-out report and the search's counts.
@@ -71,6 +73,7 @@ struct SearchOutcome {
     long evaluations = 0, failed = 0;
     std::string stop_reason;            ///< evaluations | time | target | interrupted | error
     double wall_seconds = 0.0;          ///< the search itself (judging excluded)
+    double cpu_seconds = 0.0;           ///< the process's CPU seconds in the search (likewise)
     double start_porosity = 0.0;
     nlohmann::json archive;             ///< a quality-diversity optimizer's (null otherwise)
     std::exception_ptr error;           ///< what the optimizer threw, if it did (the rest still holds)
@@ -131,6 +134,7 @@ private:
     Progress progress_;
     std::atomic<const Evaluator*> running_{nullptr};
     std::atomic<double> seconds_{0.0};  ///< the search's wall time once it ended
+    std::atomic<double> cpu_seconds_{0.0};  ///< ... and its CPU time
     std::atomic<long> resumed_{0};
     bool ran_ = false;
 };

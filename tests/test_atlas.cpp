@@ -128,7 +128,10 @@ TEST_F(AtlasCli, BadGridSpecificationsNameTheField) {
     bad(R"({"cells": [{"radius": 0.05}]})", "cells[0].porosity: is required");
     bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05, "boundry": "walls"}]})",
         "cells[0].boundry: unknown key (did you mean \"boundary\"?)");
-    bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05}], "budget": {}})", "budget: needs evaluations or seconds");
+    bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05}], "budget": {}})",
+        "budget: needs evaluations, seconds or cpu_seconds");
+    bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05}], "budget": {"cpu_seconds": -1}})",
+        "budget.cpu_seconds: must be in [0, 1e8] (0: none)");
     bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05}], "search": {"seed": 3}})", "search.seed: is set by the atlas");
     bad(R"({"cells": [{"porosity": 0.7, "radius": 0.05}], "search": {"optimizer": "ramp-serch"}})",
         "did you mean \"ramp-search\"?");

@@ -133,6 +133,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 std::string without_wall(const EvalRecord& r) {
     json j = record_to_json(r);
     j.erase("w");
+    j.erase("c");
     return j.dump();
 }
 

@@ -60,13 +60,14 @@ json without_wall_fields(json j) {
 }
 
 // The checkpoint's records as a set of lines without wall times (ranks finish in any order):
-// a search's record keeps it in "w", a comparison's trace rows at [1].
+// a search's record keeps it in "w" (its CPU time in "c"), a comparison's trace rows at [1].
 std::multiset<std::string> checkpoint_records(const std::string& text) {
     std::multiset<std::string> s;
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) {
         json j = without_wall_fields(json::parse(line));
         j.erase("w");
+        j.erase("c");
         if (j.contains("trace"))
             for (auto& row : j["trace"]) row.erase(1);
         s.insert(j.dump());

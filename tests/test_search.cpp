@@ -55,6 +55,28 @@ TEST(Evaluator, BatchPastTheBudgetIsNotEvaluated) {
     EXPECT_FALSE(ev.evaluate(x));
 }
 
+TEST(Evaluator, CpuTimeBudgetStopsOnceTheProcessHasSpentIt) {
+    const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, test::single_objective(), 1);
+    Budget b;
+    b.max_evaluations = 1000000;
+    b.max_cpu_seconds = 0.3;
+    Evaluator ev(obj, b);
+    std::vector<EvalRecord> recs;
+    ev.set_sink([&](const EvalRecord& r) { recs.push_back(r); });
+    const auto x = obj.space().start;
+    while (ev.evaluate(std::vector<std::vector<double>>(2, x))[0]) {
+    }
+    EXPECT_EQ(ev.stop_reason(), "time");
+    EXPECT_GE(ev.elapsed_cpu(), 0.3);
+    ASSERT_GE(recs.size(), 2u);
+    EXPECT_LT(recs[recs.size() - 3].cpu, 0.3);  // the batch before the last was within it
+    for (std::size_t i = 1; i < recs.size(); ++i) EXPECT_GE(recs[i].cpu, recs[i - 1].cpu);
+    // An earlier run's CPU seconds count: past the budget already, nothing is evaluated.
+    Evaluator resumed(obj, b, 0.0, 0.5);
+    EXPECT_EQ(resumed.stop_reason(), "time");
+    EXPECT_FALSE(resumed.evaluate(x));
+}
+
 TEST(Evaluator, ReplayServesRecordsAndRejectsADifferentSearch) {
     const TortuosityObjective obj(test::random_medium(0.8, 1), SimParams{}, test::single_objective(), 1);
     Budget b;

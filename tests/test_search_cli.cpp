@@ -133,6 +133,47 @@ TEST_F(SearchCli, TimeAloneIsAWallTimeBudgetWithoutAnEvaluationLimit) {
     EXPECT_EQ(json::parse(slurp(path("both/config.json")))["budget"]["evaluations"].get<long>(), 4);
 }
 
+TEST_F(SearchCli, CpuTimeBudgetCountsTheProcesssCpuAndAResumeGoesOnFromTheSavedOne) {
+    // --cpu-time alone: no evaluation limit, the CPU clock stops it, the config keeps it.
+    ASSERT_EQ(run(search("c", "--objective single --cpu-time 1 --held-out-starts 2")).code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(best("c")["stop_reason"], "time");
+    EXPECT_GT(best("c")["evaluations"].get<long>(), 1);
+    const json saved = json::parse(slurp(path("c/config.json")));
+    EXPECT_EQ(saved["budget"]["cpu_seconds"].get<double>(), 1.0);
+    EXPECT_EQ(saved["budget"]["evaluations"].get<long>(), 1000000000L);
+    // Each checkpoint line carries the CPU seconds so far, never decreasing, the last one past
+    // the budget's second (the batch that crossed it is kept).
+    std::istringstream lines(slurp(path("c/checkpoint.jsonl")));
+    double last = 0.0;
+    for (std::string line; std::getline(lines, line);) {
+        const json j = json::parse(line);
+        if (j.contains("schema")) continue;  // the header line
+        const double c = j.at("c").get<double>();
+        EXPECT_GE(c, last);
+        last = c;
+    }
+    EXPECT_GE(last, 1.0);
+    // Without a CPU budget the config has no cpu_seconds at all (older configs read the same).
+    ASSERT_EQ(run(search("e", "--objective single --evaluations 5 --held-out-starts 2")).code, 0);
+    EXPECT_FALSE(json::parse(slurp(path("e/config.json")))["budget"].contains("cpu_seconds"));
+    // A resume counts from the CPU seconds the checkpoint saved: say 100 spent, then a 50-s
+    // budget is over once the replay has served the saved records (the batch that held the
+    // last of them is finished: a few evaluations, not the 50 CPU seconds' hundreds).
+    std::istringstream in(slurp(path("e/checkpoint.jsonl")));
+    std::string edited;
+    for (std::string line; std::getline(in, line);) {
+        json j = json::parse(line);
+        if (!j.contains("schema")) j["c"] = 100.0;
+        edited += j.dump() + "\n";
+    }
+    write("e/checkpoint.jsonl", edited);
+    const CliRun r = run(search("e", "--objective single --evaluations 1000 --cpu-time 50 --held-out-starts 2 --resume"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(best("e")["stop_reason"], "time");
+    EXPECT_GE(best("e")["evaluations"].get<long>(), 5);
+    EXPECT_LT(best("e")["evaluations"].get<long>(), 30);
+}
+
 TEST_F(SearchCli, ResumeAcceptsTheSearchsOwnFlagsRepeated) {
     write("few.json", R"({"robustness": {"starts": 3}, "optimizer": "local-search", "optimizer_settings": {"batch": 2}})");
     const std::string opts = "--objective single --seed 5 --optimizer local-search --config " + path("few.json");

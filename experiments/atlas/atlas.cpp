@@ -150,12 +150,15 @@ AtlasConfig atlas_config_from_json(const json& j, const std::string& where) {
         c.seconds = 0.0;
         bo.get("evaluations", c.evaluations);
         bo.get("seconds", c.seconds);
+        bo.get("cpu_seconds", c.cpu_seconds);
         bo.finish();
         if (c.evaluations < 0 || c.evaluations > 1000000000L)
             throw InputError(bo.path_of("evaluations"), "must be an integer in [0, 1000000000] (0: none)");
         if (!(c.seconds >= 0.0 && c.seconds <= 1e7)) throw InputError(bo.path_of("seconds"), "must be in [0, 1e7] (0: none)");
-        if (c.evaluations == 0 && c.seconds == 0.0)
-            throw InputError(o.path_of("budget"), "needs evaluations or seconds (a run must end)");
+        if (!(c.cpu_seconds >= 0.0 && c.cpu_seconds <= 1e8))
+            throw InputError(bo.path_of("cpu_seconds"), "must be in [0, 1e8] (0: none)");
+        if (c.evaluations == 0 && c.seconds == 0.0 && c.cpu_seconds == 0.0)
+            throw InputError(o.path_of("budget"), "needs evaluations, seconds or cpu_seconds (a run must end)");
     }
     if (const json* s = o.raw("search")) {
         if (!s->is_object()) throw InputError(o.path_of("search"), "must be a droptort.search/1 object");
@@ -203,14 +206,16 @@ json atlas_config_to_json(const AtlasConfig& c) {
                          {"boundary", cell.walls ? "walls" : "periodic"},
                          {"gap", cell.gap},
                          {"seeds", cell.seeds}});
-    return {{"schema", kAtlasSchema},
-            {"cells", cells},
-            {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
-            {"search", c.search},
-            {"held_out", robustness_settings_to_json(c.held_out)},
-            {"reference", {{"media", c.reference_media}, {"droplets", c.reference_droplets}}},
-            {"medium_seed", c.medium_seed},
-            {"domain", {{"width", c.width}, {"height", c.height}}}};
+    json j = {{"schema", kAtlasSchema},
+              {"cells", cells},
+              {"budget", {{"evaluations", c.evaluations}, {"seconds", c.seconds}}},
+              {"search", c.search},
+              {"held_out", robustness_settings_to_json(c.held_out)},
+              {"reference", {{"media", c.reference_media}, {"droplets", c.reference_droplets}}},
+              {"medium_seed", c.medium_seed},
+              {"domain", {{"width", c.width}, {"height", c.height}}}};
+    if (c.cpu_seconds > 0.0) j["budget"]["cpu_seconds"] = c.cpu_seconds;  // only when set: older atlases read as before
+    return j;
 }
 
 namespace {
@@ -244,6 +249,7 @@ SearchConfig atlas_search_config(const AtlasConfig& c, const AtlasCell& cell, st
     s.evaluations = c.evaluations > 0 ? c.evaluations : kUnlimitedEvaluations;
     s.evaluations_given = c.evaluations > 0;
     s.seconds = c.seconds;
+    s.cpu_seconds = c.cpu_seconds;
     s.robustness = c.held_out;
     s.seed = seed;
     if (cell.gap > 0.0) s.objective.min_gap = cell.gap * cell.radius;

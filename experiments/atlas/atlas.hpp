@@ -41,6 +41,7 @@ struct AtlasConfig {
     std::vector<AtlasCell> cells;  // the grid's cells, then the listed ones (seeds merged)
     long evaluations = 0;          // per run; 0: none (a time budget)
     double seconds = 300.0;        // per run; 0: none
+    double cpu_seconds = 0.0;      // per run, the process's CPU seconds (all threads); 0: none
     nlohmann::json search = nlohmann::json::object();  // droptort.search/1 fields every run starts from
     RobustnessSettings held_out = {50, {1e-3}, true};
     int reference_media = 10;      // random media per cell for the reference T ...

@@ -2,8 +2,8 @@
 // DIR/config.json, checkpoint.jsonl (one line per finished run or reference: rerunning the same
 // command continues), atlas.csv, atlas.md, summary.json and, per cell, cells/<cell>/medium.json
 // and cells/<cell>/seed-<s>/best.json + best.png. Runs go one at a time per rank (each search uses
-// every thread: a time budget means the same machine share for every cell), spread over MPI
-// ranks as the sweep's media are.
+// every thread: a time budget means the same machine share for every cell, and a CPU-time budget
+// the same compute however busy the machine is), spread over MPI ranks as the sweep's media are.
 #include <atomic>
 #include <chrono>
 #include <csignal>

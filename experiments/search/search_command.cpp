@@ -31,6 +31,7 @@ struct SearchFlags {
     std::string config, medium, optimizer, objective, out = "out/search";
     long evaluations = 0;
     double seconds = -1.0;
+    double cpu_seconds = -1.0;
     int starts = 0;
     double jitter = -1.0;
     int inlet_starts = -1;  // -1: not given
@@ -103,12 +104,12 @@ SearchConfig config_from_flags(const SearchFlags& f) {
 
 // --resume: the saved config. A search flag may be repeated with the saved value (so the
 // command that started the search, with --resume added, continues it); a different value is
-// an error naming the flag. Only the budget (--evaluations, --time) may change.
+// an error naming the flag. Only the budget (--evaluations, --time, --cpu-time) may change.
 SearchConfig resume_config(const SearchFlags& f, const fs::path& out) {
     SearchConfig c = saved_search_config(out);
     auto differs = [](const char* flag, const std::string& saved, const std::string& given) {
         return InputError(flag, "differs from the saved search (saved " + saved + ", given " + given +
-                                    "); --resume may change only --evaluations and --time");
+                                    "); --resume may change only --evaluations, --time and --cpu-time");
     };
     auto quoted = [](const std::string& s) { return "\"" + s + "\""; };
     if (c.objective.kind == "single" && f.objective.empty()) {
@@ -135,7 +136,7 @@ SearchConfig resume_config(const SearchFlags& f, const fs::path& out) {
         // here, or an edited config could pass unnoticed).
         const SearchConfig given = config_from_flags(f);
         const std::string hint = "; repeat the flags the search was started with (--resume may change only "
-                                 "--evaluations and --time)";
+                                 "--evaluations, --time and --cpu-time)";
         // The media by content, whatever file (or embedded default) they come from.
         check_same_medium(resolve_medium(c), resolve_medium(given), f.medium.empty() ? "--config" : "--medium",
                           (f.medium.empty() ? std::string(" (a --medium flag too?)") : std::string()) + hint);
@@ -153,7 +154,8 @@ SearchConfig resolve_config(const SearchFlags& f, const fs::path& out) {
         c.evaluations_given = true;
     }
     if (f.seconds >= 0.0) c.seconds = f.seconds;
-    apply_budget_defaults(c);  // --time alone: a wall-time budget, no evaluation limit
+    if (f.cpu_seconds >= 0.0) c.cpu_seconds = f.cpu_seconds;
+    apply_budget_defaults(c);  // --time or --cpu-time alone: no evaluation limit
     try {
         resolve_optimizer_settings(c);
     } catch (const InputError& e) {
@@ -177,6 +179,10 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
                     "Evaluation budget (default " + std::to_string(SearchConfig{}.evaluations) +
                         "; none with a time budget alone)")->check(CLI::Range(1L, 1000000000L));
     cmd->add_option("--time", f->seconds, "Wall-time budget in seconds (0: none); with --evaluations whichever comes first")->check(CLI::Range(0.0, 1e7));
+    cmd->add_option("--cpu-time", f->cpu_seconds,
+                    "CPU-time budget: the process's CPU seconds, all threads (0: none; 5 minutes on 2 cores: 600); "
+                    "unlike --time, not shortened by other work on the machine")
+        ->check(CLI::Range(0.0, 1e8));
     cmd->add_option("--objective", f->objective, "single (the paper's, one start) or robust (default)");
     cmd->add_option("--starts", f->starts,
                     "Robust objective: K starts at the middle (default " + std::to_string(ObjectiveSettings{}.starts) + ")")
@@ -227,6 +233,7 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         const SearchConfig& c = session->config();
         const long replayed = static_cast<long>(replay.size());
         const double t_begin = replay.empty() ? 0.0 : replay.back().wall;  // the resumed run's clock starts there
+        const double cpu_begin = replay.empty() ? 0.0 : replay.back().cpu;
         session->resume(std::move(replay));
         session->set_farm(ranks.get());
         session->set_hooks(folder->hooks());
@@ -250,6 +257,8 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
                 const double rate = std::max(0L, p.evaluations - replayed) / std::max(1e-9, p.seconds - t_begin);
                 double left = unlimited ? 1e300 : (c.evaluations - p.evaluations) / std::max(rate, 1e-9);
                 if (c.seconds > 0.0) left = std::min(left, c.seconds - p.seconds);
+                if (c.cpu_seconds > 0.0 && p.cpu_seconds > cpu_begin && p.seconds > t_begin)  // at this run's CPU rate
+                    left = std::min(left, (c.cpu_seconds - p.cpu_seconds) * (p.seconds - t_begin) / (p.cpu_seconds - cpu_begin));
                 char buf[300];
                 std::snprintf(buf, sizeof buf, "search: %ld%s evaluations (%ld failed), best %s, %.1f eval/s, ~%.0f s left",
                               p.evaluations, unlimited ? "" : ("/" + std::to_string(c.evaluations)).c_str(), p.failed,

@@ -67,6 +67,7 @@ nlohmann::json comparable(SearchConfig c) {
     j.erase("medium");
     j["budget"].erase("evaluations");
     j["budget"].erase("seconds");
+    j["budget"].erase("cpu_seconds");
     return j;
 }
 

@@ -15,7 +15,7 @@ from ._util import _Bar, _input_error, _threads
 
 # CLI flags back to the keyword arguments that set them, for error messages.
 _FLAG_FIELDS = {
-    "--evaluations": "evaluations", "--time": "seconds", "--optimizer": "optimizer", "--objective": "objective",
+    "--evaluations": "evaluations", "--time": "seconds", "--cpu-time": "cpu_seconds", "--optimizer": "optimizer", "--objective": "objective",
     "--starts": "starts", "--jitter": "jitter", "--seed": "seed", "--threads": "threads", "--medium": "medium",
     "--config": "config", "--out": "out",
 }

@@ -262,7 +262,8 @@ def default_config() -> dict:
 _KEYWORDS = {
     "objective": ("objective", "kind"), "starts": ("objective", "starts"), "jitter": ("objective", "jitter"),
     "inlet_starts": ("objective", "inlet_starts"), "held_out_starts": ("robustness", "starts"),
-    "evaluations": ("budget", "evaluations"), "seconds": ("budget", "seconds"), "seed": (None, "seed"),
+    "evaluations": ("budget", "evaluations"), "seconds": ("budget", "seconds"),
+    "cpu_seconds": ("budget", "cpu_seconds"), "seed": (None, "seed"),
 }
 
 
@@ -338,6 +339,8 @@ class _Progress:
                 extra = f"best {p['best']:.4f}" if p["best"] is not None else ""
                 if p["max_seconds"] > 0:
                     extra += f", {p['seconds']:.0f}/{p['max_seconds']:.0f} s"
+                if p["max_cpu_seconds"] > 0:
+                    extra += f", {p['cpu_seconds']:.0f}/{p['max_cpu_seconds']:.0f} CPU s"
                 self.bar.update_to(p["evaluations"], extra)
         if self.callback is not None:
             return self.callback(p)
@@ -349,7 +352,8 @@ class _Progress:
 
 
 def search(medium: Optional[Medium] = None, *, optimizer=None, objective: Optional[str] = None,
-           evaluations: Optional[int] = None, seconds: Optional[float] = None, seed: Optional[int] = None,
+           evaluations: Optional[int] = None, seconds: Optional[float] = None,
+           cpu_seconds: Optional[float] = None, seed: Optional[int] = None,
            starts: Optional[int] = None, jitter: Optional[float] = None, inlet_starts: Optional[int] = None,
            held_out_starts: Optional[int] = None, config=None, threads: Optional[int] = None,
            out: Optional[str] = None, resume: bool = False, callback: Optional[Callable[[dict], Any]] = None,
@@ -368,8 +372,10 @@ def search(medium: Optional[Medium] = None, *, optimizer=None, objective: Option
         budget, trace, checkpoint and held-out report.
     objective, starts, jitter, inlet_starts : optional
         The objective's kind (``"robust"`` or ``"single"``) and the robust objective's starts.
-    evaluations, seconds : optional
-        The budget (whichever comes first; ``seconds`` alone: no evaluation limit).
+    evaluations, seconds, cpu_seconds : optional
+        The budget (whichever comes first; a time budget alone: no evaluation limit).
+        ``cpu_seconds`` counts the process's CPU time, all threads (5 minutes on 2 cores:
+        600), so other work on a shared machine does not shorten the search.
     seed : int, optional
         The search's seed (start offsets, optimizer, held-out starts).
     held_out_starts : int, optional
@@ -385,7 +391,7 @@ def search(medium: Optional[Medium] = None, *, optimizer=None, objective: Option
         Continue the search saved in ``out`` (a killed run resumes to the uninterrupted result).
     callback : callable, optional
         ``callback(progress)`` about five times a second with a dict (evaluations, total, best,
-        seconds, failed, ...); returning False stops the search (the result is returned).
+        seconds, cpu_seconds, failed, ...); returning False stops the search (the result is returned).
     progress : bool
         A progress bar (tqdm when installed).
 
@@ -403,7 +409,8 @@ def search(medium: Optional[Medium] = None, *, optimizer=None, objective: Option
         Ctrl-C: its ``result`` is the best layout so far (the folder, if any, is complete).
     """
     keywords = dict(objective=objective, starts=starts, jitter=jitter, inlet_starts=inlet_starts,
-                    held_out_starts=held_out_starts, evaluations=evaluations, seconds=seconds, seed=seed)
+                    held_out_starts=held_out_starts, evaluations=evaluations, seconds=seconds,
+                    cpu_seconds=cpu_seconds, seed=seed)
     doc, set_by = _config_doc(config, medium, optimizer, keywords)
     plug = None if optimizer is None or isinstance(optimizer, str) else optimizer
     if resume and out is None:

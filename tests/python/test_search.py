@@ -104,6 +104,7 @@ def test_callback_false_stops_and_returns(droptort):
 @pytest.mark.parametrize("kwargs, field", [
     ({"evaluations": 0}, "evaluations"),
     ({"seconds": -1.0}, "seconds"),
+    ({"cpu_seconds": -1.0}, "cpu_seconds"),
     ({"optimizer": "no-such"}, "optimizer"),
     ({"objective": "no-such"}, "objective"),
     ({"starts": 0}, "starts"),
