@@ -309,4 +309,58 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
     return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
 }
 
+ThickRampBox thick_ramp_box(double width, double height) {
+    return {{0.0, 0.5 * height, 0.0, 0.8, 1.0, 0.5}, {width, height, 1.0, 1.3, 6.0 - 1e-9, 4.0}};
+}
+
+std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double> p, double porosity_floor,
+                                      double min_gap) {
+    const std::size_t n = base.grains.size();
+    const double W = base.domain.width, H = base.domain.height;
+    const std::size_t layers =
+        std::isfinite(p[4]) ? static_cast<std::size_t>(std::clamp(std::floor(p[4]), 1.0, 64.0)) : 1;
+    double r = 0.0;
+    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double along = centre_distance(p[3], 2.0 * r, min_gap);
+    // Hexagonal rows, sqrt(3)/2 of the along distance apart: with min_gap, grains of adjacent
+    // rows (half a step along, that far across) are then `along` apart too.
+    const double across = along * std::sqrt(3.0) / 2.0;
+    // One winding per width, the next winding's top row `channel` below this one's bottom row.
+    const double pitch = static_cast<double>(layers - 1) * across + 2.0 * r + std::max(p[5] * 2.0 * r, min_gap);
+    const double slope = std::atan2(pitch, W);
+    const double side = p[2] < 0.5 ? 1.0 : -1.0;
+    const double ux = side * std::cos(slope), uy = -std::sin(slope);
+    const double nx = -side * std::sin(slope), ny = -std::cos(slope);  // down, across the ramp
+    std::vector<double> x(2 * n);
+    std::size_t visible = n;
+    for (std::size_t g = 0; g < n; ++g) {
+        const std::size_t col = g / layers, row = g % layers;
+        const double s = static_cast<double>(col) * along + (row % 2 ? 0.5 * along : 0.0);
+        const double t = static_cast<double>(row) * across;
+        const double gy = p[1] + s * uy + t * ny;
+        x[2 * g] = p[0] + s * ux + t * nx;
+        x[2 * g + 1] = gy;
+        if (visible == n && g > 0 && !(gy >= base.grains[g].r)) visible = g;  // below the bottom (or not finite)
+    }
+    // What goes below the bottom is hidden under the first grain, the grains after it too (the
+    // visible ones a prefix, as the repair needs).
+    for (std::size_t g = visible; g < n; ++g) {
+        x[2 * g] = x[0];
+        x[2 * g + 1] = x[1];
+    }
+    if (min_gap > 0.0) return x;  // kept apart: nothing more to hide (see decode_ramps)
+    return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
+}
+
+double one_row_channel(const Medium& base, double porosity_floor) {
+    const std::size_t n = base.grains.size();
+    if (n == 0) return 1e300;
+    const double W = base.domain.width, H = base.domain.height;
+    double r = 0.0;
+    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double visible = std::min(static_cast<double>(n), (1.0 - porosity_floor) * W * H / (std::numbers::pi * r * r));
+    const double windings = 2.0 * r * visible / W;
+    return (H / std::max(windings, 1.0) - 2.0 * r) / (2.0 * r);
+}
+
 }  // namespace droptort

@@ -96,6 +96,38 @@ SwitchbackBox switchback_box(double height);
 std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
                                        double min_gap = 0.0);
 
+// A thick ramp for periodic media: the given grains, in index order, laid as one ramp of `layers`
+// rows stacked below each other (grain k in row k mod layers, column k / layers; each row below
+// the one above by the rows' hexagonal spacing and shifted half a grain along, so that they
+// pack), wound around the periodic box from its start down towards the bottom, each winding
+// `channel` above the next. Where the porosity band keeps more grains visible than one row can
+// wind without channels too narrow for a droplet, thicker ramps wind fewer times with wider
+// channels between them. Six parameters, in this order (thick_ramp_box: the ranges random
+// samples are drawn from):
+//   x0, y0   the centre of the top row's first grain, x0 in [0, W), y0 in [H/2, H]
+//   side     below 0.5 the ramp runs to the right (x increasing), else to the left, in [0, 1]
+//   spacing  centre distance of consecutive grains of a row over their mean diameter, in
+//            [0.8, 1.3]; the rows are sqrt(3)/2 of that apart
+//   layers   the row count, the floor of the parameter, in [1, 6)
+//   channel  the gap between a winding's bottom row and the next winding's top row, in mean
+//            grain diameters, in [0.5, 4] (the ramp's slope follows: one winding per width)
+// Grains that go below the bottom are hidden under the first (the ramp ends there); the porosity
+// is then repaired as the ramps' (the fewest trailing visible grains hidden under the first).
+// With min_gap > 0 the grains keep at least that surface gap in and across rows and windings,
+// and nothing more is hidden.
+inline constexpr int kThickRampParameters = 6;
+struct ThickRampBox {
+    double lo[kThickRampParameters], hi[kThickRampParameters];
+};
+ThickRampBox thick_ramp_box(double width, double height);
+std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double> p, double porosity_floor,
+                                      double min_gap = 0.0);
+// How wide the channels between the windings of one touching row of the grains the porosity
+// floor leaves visible would be, wound around the periodic box from top to bottom (once at
+// least), over the grains' mean diameter. The ramp search samples thick ramps where it is below
+// 1.25.
+double one_row_channel(const Medium& base, double porosity_floor);
+
 // The repair's floor for an objective over base's full layout: the lowest porosity its
 // constraint accepts (the start's minus the tolerance; read off constraint() at the start).
 double ramp_porosity_floor(const Objective& objective, const Medium& base);

@@ -28,6 +28,9 @@ const SettingsTable<RampSearchSettings>& ramp_search_table() {
         t.real("switchbacks", &S::switchbacks, closed(0.0, 1.0),
                "phase 1, media with side walls: the share of samples that are switchbacks (legs from wall to wall, "
                "alternating direction) instead of ramps");
+        t.real("thick", &S::thick, closed(0.0, 1.0),
+               "phase 1, periodic media whose visible grains, wound in one row, would leave channels narrower than "
+               "1.25 grain diameters: the share of samples that are thick ramps (1 to 5 rows stacked) instead of ramps");
         t.boolean("interleave", &S::interleave,
                   "phases 1 and 2 in elites rounds (a share of the samples, then the best one not refined yet is "
                   "refined); false: every sample first, then the elites best refined");
@@ -47,7 +50,9 @@ OptimizerSpec ramp_search_spec() {
         "search almost never assembles them; among random layouts of the ramps encoding (straight downhill chains of "
         "the given grains, the porosity repaired by hiding grains under a ramp's head) a few in a thousand already "
         "are. Between side walls, where a ramp cannot wind around the box, a share `switchbacks` of the samples are "
-        "switchbacks instead: legs from wall to wall that alternate direction and hand the droplet down. Phase 1 "
+        "switchbacks instead: legs from wall to wall that alternate direction and hand the droplet down; where the "
+        "porosity keeps more grains visible than one ramp can wind without channels narrower than 1.25 grains, a share "
+        "`thick` are thick ramps of 1 to 5 rows. Phase 1 "
         "samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
         "(accept-if-better, the step halved after `patience` idle iterations); phase 3, the path-guided search over "
         "the grains themselves, takes what is left of the budget. The phases' sizes are settings, not shares of the "
@@ -63,9 +68,13 @@ namespace {
 // Streams of phases 1 and 2, far from the polish's (which start at 1).
 constexpr std::uint64_t kSampleStreams = 3ull << 61;
 constexpr std::uint64_t kRefineStreams = 5ull << 60;
-// Whether sample i is a switchback: its own stream, so that the ramp samples do not depend on
-// the share.
+// Whether sample i is a switchback or a thick ramp: its own stream, so that the ramp samples do
+// not depend on the shares.
 constexpr std::uint64_t kKindStreams = 7ull << 60;
+constexpr int kThick = -1;  // Ramps::count of a thick ramp
+// Thick ramps are sampled where one row's channels would be narrower than this many grain
+// diameters (one_row_channel).
+constexpr double kThickBelow = 1.25;
 
 // The encoding's parameters of R ramps with their box (objectives/chain_encoding.hpp).
 struct RampBox {
@@ -77,6 +86,10 @@ RampBox ramp_box(int ramps, double width, double height) {
         const SwitchbackBox s = switchback_box(height);
         return {{s.lo, s.lo + kSwitchbackParameters}, {s.hi, s.hi + kSwitchbackParameters}};
     }
+    if (ramps == kThick) {
+        const ThickRampBox t = thick_ramp_box(width, height);
+        return {{t.lo, t.lo + kThickRampParameters}, {t.hi, t.hi + kThickRampParameters}};
+    }
     for (int c = 0; c < ramps; ++c) {
         b.lo.insert(b.lo.end(), {0.0, 0.0, -std::numbers::pi, 0.5, 0.0});
         b.hi.insert(b.hi.end(), {width, height, 0.0, 1.5, 1.0});
@@ -84,7 +97,8 @@ RampBox ramp_box(int ramps, double width, double height) {
     return b;
 }
 
-// A candidate of phase 1 or 2: its ramp count (0: a switchback), parameters and decoded layout.
+// A candidate of phase 1 or 2: its ramp count (0: a switchback, kThick: a thick ramp),
+// parameters and decoded layout.
 struct Ramps {
     int count = 0;
     std::vector<double> p;
@@ -114,8 +128,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
         const double porosity_floor = ramp_porosity_floor(ev.objective(), base);
         const auto decode = [&](Ramps& c) {
             const double gap = ev.objective().min_gap();
-            const std::vector<double> xy = c.count == 0 ? decode_switchbacks(base, c.p, porosity_floor, gap)
-                                                        : decode_ramps(base, c.count, c.p, porosity_floor, gap);
+            const std::vector<double> xy = c.count == 0        ? decode_switchbacks(base, c.p, porosity_floor, gap)
+                                           : c.count == kThick ? decode_thick_ramp(base, c.p, porosity_floor, gap)
+                                                               : decode_ramps(base, c.count, c.p, porosity_floor, gap);
             c.layout = space.start;
             for (std::size_t g = 0; g < grains.size(); ++g) {
                 c.layout[grains[g].cx] = xy[2 * g];
@@ -139,6 +154,11 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             return a.e.fitness > b.e.fitness;
         };
         const std::size_t K = static_cast<std::size_t>(s_.polish.batch);
+        // Thick ramps only where one row of the visible grains would wind too tightly: elsewhere
+        // the samples are what they were without them. The ratio depends on the porosity
+        // alone, nearly (windings go as 1/r, the grain as r): from 1.4 to 1.6 at porosity 0.7
+        // (the default media, which it leaves alone), 0.8 to 1.0 at 0.6, 0.5 to 0.65 at 0.5.
+        const double thick = base.domain.periodic_x && one_row_channel(base, porosity_floor) < kThickBelow ? s_.thick : 0.0;
         // Phase 1: random ramp layouts [from, to), K per batch, appended to 'pool' as evaluated.
         const auto sample = [&](long from, long to, std::vector<Ramps>& pool) {
             for (long i = from; i < to && !ev.stopped();) {
@@ -146,13 +166,14 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 for (; batch.size() < K && i < to; ++i) {
                     RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
                     Ramps c;
-                    const bool switchback = !base.domain.periodic_x && s_.switchbacks > 0.0 &&
-                                            RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() <
-                                                s_.switchbacks;
-                    c.count = switchback ? 0 : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
+                    const double share = base.domain.periodic_x ? thick : s_.switchbacks;
+                    const bool other = share > 0.0 &&
+                                       RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() < share;
+                    c.count = other ? (base.domain.periodic_x ? kThick : 0)
+                                    : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
                     const RampBox box = ramp_box(c.count, base.domain.width, height);
                     for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
-                    if (switchback) {
+                    if (other) {
                         batch.push_back(std::move(c));
                         continue;
                     }

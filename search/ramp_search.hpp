@@ -9,7 +9,10 @@
 //      (their weights drawn and scaled to sum 1), the rest of each ramp's parameters uniform in
 //      the encoding's box; between side walls, where a ramp cannot wind around the box, a share
 //      `switchbacks` of the samples are switchbacks instead (legs from wall to wall that alternate
-//      direction, objectives/chain_encoding.hpp), drawn in their own box;
+//      direction, objectives/chain_encoding.hpp), drawn in their own box; on a periodic medium
+//      whose visible grains, wound in one row from top to bottom, would leave channels narrower
+//      than 1.25 grain diameters between the windings, a share `thick` are thick ramps instead (1 to 5 rows
+//      stacked: fewer windings, wider channels), drawn in theirs;
 //   2. refine: from each of the `elites` best samples in turn, accept-if-better over the ramp
 //      parameters (K candidates per iteration, each parameter moved uniformly in +-step x its box
 //      width, the step halved after `patience` iterations without improvement), `refine`
@@ -45,6 +48,7 @@ struct RampSearchSettings {
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves
     double switchbacks = 0.5;  // media with side walls: the share of phase 1's samples that are switchbacks
+    double thick = 0.5;        // periodic media too dense for one row: the share that are thick ramps
     bool interleave = true; // phases 1 and 2 in `elites` rounds (see above); false: all samples first
     PathGuidedSettings polish;  // phase 3 (its batch is phase 1's and 2's too)
 };

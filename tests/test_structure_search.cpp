@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -235,6 +237,33 @@ TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
     EXPECT_EQ(best("w5")["medium"], best("w5b")["medium"]);
 }
 
+TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightly) {
+    const auto ramps = [&](double share) {
+        return Method{"ramps-th" + std::to_string(static_cast<int>(share * 10)),
+                      R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, "thick": )" +
+                          std::to_string(share) + "}"};
+    };
+    const long budget = 24 / kShrink;
+    // Porosity 0.8: one row of the grains winds with channels 2.7 grains wide; the share
+    // changes nothing.
+    ASSERT_EQ(run(search("p0", config(ramps(0.0), budget))).code, 0);
+    ASSERT_EQ(run(search("p5", config(ramps(0.5), budget))).code, 0);
+    EXPECT_EQ(trace("p0"), trace("p5"));
+    // Porosity 0.6: under 1 grain wide; half the samples are thick ramps, the same on 1 and 2
+    // threads.
+    ASSERT_EQ(run("generate --porosity 0.6 --seed 2 --out " + path("d.json")).code, 0);
+    const auto dense = [&](const std::string& out, double share, const std::string& threads) {
+        return "search --quiet --medium " + path("d.json") + " --config " + config(ramps(share), budget) + " --out " +
+               path(out) + " --threads " + threads;
+    };
+    ASSERT_EQ(run(dense("d0", 0.0, "2")).code, 0);
+    ASSERT_EQ(run(dense("d5", 0.5, "1")).code, 0);
+    ASSERT_EQ(run(dense("d5b", 0.5, "2")).code, 0);
+    EXPECT_NE(trace("d0"), trace("d5"));
+    EXPECT_EQ(trace("d5"), trace("d5b"));
+    EXPECT_EQ(best("d5")["medium"], best("d5b")["medium"]);
+}
+
 TEST_F(StructureSearch, MapElitesExportsItsArchive) {
     const Method& m = methods()[1];
     ASSERT_EQ(run(search("me", config(m, 80))).code, 0) << slurp(path("stderr"));
@@ -271,6 +300,8 @@ TEST_F(StructureSearch, BadSettingsNameTheField) {
     expect_one_line_error(run(search("x", path("t.json"))), "optimizer_settings.ramp_step: must be in (0, 1]");
     write("w.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"switchbacks": 1.5}})");
     expect_one_line_error(run(search("x", path("w.json"))), "optimizer_settings.switchbacks: must be in [0, 1]");
+    write("h.json", R"({"optimizer": "ramp-search", "optimizer_settings": {"thick": -0.5}})");
+    expect_one_line_error(run(search("x", path("h.json"))), "optimizer_settings.thick: must be in [0, 1]");
     write("e.json", R"({"encoding": {"kind": "spiral"}})");
     expect_one_line_error(run(search("x", path("e.json"))), "encoding.kind: must be \"none\", \"chains\" or \"ramps\"");
     write("c.json", R"({"encoding": {"kind": "chains", "chains": 500}})");
@@ -515,6 +546,86 @@ TEST(SwitchbackEncoding, HidesWhatDoesNotFitAndKeepsTheMinimumGap) {
     for (std::size_t a = 0; a < 30; ++a)
         for (std::size_t b = a + 1; b < 30; ++b)
             EXPECT_GE(std::hypot(g[2 * a] - g[2 * b], g[2 * a + 1] - g[2 * b + 1]) - 0.1, gap - 1e-12) << a << " " << b;
+}
+
+Medium periodic_medium(int n, double r) {
+    Medium m;
+    for (int i = 0; i < n; ++i) m.grains.push_back({0.5, 0.5, r});
+    return m;
+}
+
+TEST(ThickRampEncoding, LaysPackedRowsThatWindOncePerWidth) {
+    const Medium m = periodic_medium(60, 0.02);
+    // From (0.1, 0.95) to the right, touching grains, 3 rows (the floor of 3.5), channels two
+    // grain diameters high.
+    const std::vector<double> p = {0.1, 0.95, 0.2, 1.0, 3.5, 2.0};
+    const std::vector<double> x = decode_thick_ramp(m, p, 0.0);
+    ASSERT_EQ(x.size(), 120u);
+    EXPECT_DOUBLE_EQ(x[0], 0.1);
+    EXPECT_DOUBLE_EQ(x[1], 0.95);
+    const double across = 0.04 * std::sqrt(3.0) / 2.0;
+    const double pitch = 2.0 * across + 0.04 + 2.0 * 0.04;  // the rows, a grain, the channel
+    const auto at = [&](std::size_t g) { return std::array<double, 2>{x[2 * g], x[2 * g + 1]}; };
+    for (std::size_t g = 0; g < 60; ++g) {
+        const auto [gx, gy] = at(g);
+        EXPECT_GE(gy, 0.02) << g;  // everything fits: nothing hidden
+        if (g >= 3) {  // along its row: touching, one winding's descent per width
+            const auto [px, py] = at(g - 3);
+            EXPECT_NEAR(std::hypot(gx - px, gy - py), 0.04, 1e-12) << g;
+            EXPECT_NEAR((gy - py) / (gx - px), -pitch, 1e-12) << g;
+        }
+        if (g % 3 > 0) {  // below the row above, half a grain along: touching it, packed
+            const auto [px, py] = at(g - 1);
+            EXPECT_NEAR(std::hypot(gx - px, gy - py), 0.04, 1e-12) << g;
+            EXPECT_LT(gy, py) << g;
+        }
+    }
+    // Side above 0.5 mirrors the ramp about its start.
+    std::vector<double> q = p;
+    q[2] = 0.8;
+    const std::vector<double> mirrored = decode_thick_ramp(m, q, 0.0);
+    for (std::size_t g = 0; g < 60; ++g) {
+        EXPECT_NEAR(mirrored[2 * g] - 0.1, -(x[2 * g] - 0.1), 1e-12) << g;
+        EXPECT_NEAR(mirrored[2 * g + 1], x[2 * g + 1], 1e-12) << g;
+    }
+}
+
+TEST(ThickRampEncoding, HidesWhatGoesBelowTheBottomAndKeepsTheMinimumGap) {
+    const Medium m = periodic_medium(60, 0.02);
+    // From low down with wide channels: the ramp runs below the bottom, and those grains (and
+    // the ones after them) sit on the first grain.
+    const std::vector<double> x = decode_thick_ramp(m, std::vector<double>{0.3, 0.3, 0.0, 1.0, 2.0, 4.0}, 0.0);
+    std::size_t visible = 1;
+    while (visible < 60 && !(x[2 * visible] == x[0] && x[2 * visible + 1] == x[1])) ++visible;
+    ASSERT_LT(visible, 60u);
+    ASSERT_GT(visible, 5u);
+    for (std::size_t g = 0; g < visible; ++g) EXPECT_GE(x[2 * g + 1], 0.02) << g;
+    for (std::size_t g = visible; g < 60; ++g) {
+        EXPECT_EQ(x[2 * g], x[0]) << g;
+        EXPECT_EQ(x[2 * g + 1], x[1]) << g;
+    }
+    // A minimum gap: the overlapping spacing raised to it, in rows and across them.
+    const double gap = 0.005;
+    const std::vector<double> g = decode_thick_ramp(m, std::vector<double>{0.05, 0.95, 0.0, 0.8, 3.0, 1.0}, 0.0, gap);
+    for (std::size_t a = 0; a < 60; ++a)
+        for (std::size_t b = a + 1; b < 60; ++b) {
+            double dx = std::abs(g[2 * a] - g[2 * b]);
+            dx = std::min(dx, std::abs(dx - 1.0));  // periodic
+            EXPECT_GE(std::hypot(dx, g[2 * a + 1] - g[2 * b + 1]) - 0.04, gap - 1e-12) << a << " " << b;
+        }
+}
+
+TEST(ThickRampEncoding, OneRowChannelDependsOnThePorosityNotTheGrainSize) {
+    // 45 grains of radius 0.05 kept visible at porosity 0.7: one row is 4.5 widths long, so the
+    // windings are 1/4.5 apart, 1.22 grain diameters of channel between them.
+    Medium m = periodic_medium(45, 0.05);
+    const double visible_floor = 1.0 - 45 * std::numbers::pi * 0.0025;  // every grain visible
+    EXPECT_NEAR(one_row_channel(m, visible_floor), (1.0 / 4.5 - 0.1) / 0.1, 1e-12);
+    // Half the radius, four times the grains at the same floor: the same ratio.
+    Medium fine = periodic_medium(180, 0.025);
+    EXPECT_NEAR(one_row_channel(fine, visible_floor), (1.0 / 4.5 - 0.1) / 0.1, 1e-12);
+    // A floor that keeps fewer visible than there are: only those count.
+    EXPECT_NEAR(one_row_channel(m, 1.0 - 30 * std::numbers::pi * 0.0025), (1.0 / 3.0 - 0.1) / 0.1, 1e-12);
 }
 
 }  // namespace
