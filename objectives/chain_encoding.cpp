@@ -165,6 +165,27 @@ std::vector<double> repair_porosity(const Medium& base, std::vector<double> x, c
     return hidden(hi);
 }
 
+// The first grain after the first one whose centre is below the bottom (further than its radius
+// from it): the grains before it are the visible prefix of a layout laid from the top down.
+std::size_t visible_prefix(const Medium& base, const std::vector<double>& x) {
+    for (std::size_t g = 1; g < base.grains.size(); ++g)
+        if (x[2 * g + 1] < base.grains[g].r) return g;
+    return base.grains.size();
+}
+
+// Grains from 'visible' on hidden under the first, where they add no area; then, unless they are
+// kept apart (min_gap > 0: a hidden grain would sit on another), the porosity repaired as the
+// ramps' over the visible prefix.
+std::vector<double> hide_and_repair(const Medium& base, std::vector<double> x, std::size_t visible,
+                                    double porosity_floor, double min_gap) {
+    for (std::size_t g = visible; g < base.grains.size(); ++g) {
+        x[2 * g] = x[0];
+        x[2 * g + 1] = x[1];
+    }
+    if (min_gap > 0.0) return x;
+    return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
+}
+
 struct ChainGeometry {
     double x, y, angle, spacing, bend;
 };
@@ -293,20 +314,11 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
     const double free = lay(0.0, turns);
     // (1 - 1e-9): with the whole free height taken the last grain stays on, not under, the bottom.
     lay(turns > 0 && free > 0.0 ? p[4] * (1.0 - 1e-9) * free / turns : 0.0, turns);
-    // Grains below the bottom (the legs did not fit): hidden under the first, where they add no
-    // area; the ones after the first such grain too, so that the visible ones are a prefix.
-    std::size_t visible = n;
-    for (std::size_t g = 1; g < n; ++g)
-        if (x[2 * g + 1] < base.grains[g].r) {
-            visible = g;
-            break;
-        }
-    for (std::size_t g = visible; g < n; ++g) {
-        x[2 * g] = x[0];
-        x[2 * g + 1] = x[1];
-    }
-    if (min_gap > 0.0) return x;  // kept apart: nothing more to hide (see decode_ramps)
-    return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
+    // Grains below the bottom (the legs did not fit): hidden under the first, and the ones after
+    // the first such grain too, so that the visible ones are a prefix; kept apart (min_gap > 0),
+    // nothing more is hidden (see decode_ramps).
+    const std::size_t visible = visible_prefix(base, x);
+    return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);
 }
 
 ThickRampBox thick_ramp_box(double width, double height) {
@@ -332,24 +344,16 @@ std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double
     const double ux = side * std::cos(slope), uy = -std::sin(slope);
     const double nx = -side * std::sin(slope), ny = -std::cos(slope);  // down, across the ramp
     std::vector<double> x(2 * n);
-    std::size_t visible = n;
     for (std::size_t g = 0; g < n; ++g) {
         const std::size_t col = g / layers, row = g % layers;
         const double s = static_cast<double>(col) * along + (row % 2 ? 0.5 * along : 0.0);
         const double t = static_cast<double>(row) * across;
-        const double gy = p[1] + s * uy + t * ny;
         x[2 * g] = p[0] + s * ux + t * nx;
-        x[2 * g + 1] = gy;
-        if (visible == n && g > 0 && !(gy >= base.grains[g].r)) visible = g;  // below the bottom (or not finite)
+        x[2 * g + 1] = p[1] + s * uy + t * ny;
     }
-    // What goes below the bottom is hidden under the first grain, the grains after it too (the
-    // visible ones a prefix, as the repair needs).
-    for (std::size_t g = visible; g < n; ++g) {
-        x[2 * g] = x[0];
-        x[2 * g + 1] = x[1];
-    }
-    if (min_gap > 0.0) return x;  // kept apart: nothing more to hide (see decode_ramps)
-    return repair_porosity(base, std::move(x), {visible}, {0}, porosity_floor);
+    // What goes below the bottom is hidden under the first grain, the grains after it too.
+    const std::size_t visible = visible_prefix(base, x);
+    return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);
 }
 
 double one_row_channel(const Medium& base, double porosity_floor) {
