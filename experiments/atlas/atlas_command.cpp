@@ -187,6 +187,9 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
 
         const std::atomic<bool>& interrupted = install_ctrl_c();
         std::atomic<long> units_done{static_cast<long>(finished_before)};
+        // What runs now (one rank: the unit in hand; over MPI ranks the units are elsewhere).
+        std::mutex now_mu;
+        std::string now;
         std::atomic<bool> finished{false};
         const auto t0 = std::chrono::steady_clock::now();
         std::thread progress_thread([&] {
@@ -197,9 +200,14 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
                 last = finished;
                 const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 const long n = progress.evaluations.load() + (farm ? farm->remote_progress() : 0);
-                char buf[300];
-                std::snprintf(buf, sizeof buf, "atlas: %ld/%zu units (cell references and runs), %ld evaluations, %.0f s%s",
-                              units_done.load(), units.size(), n, el,
+                std::string in_hand;
+                {
+                    std::lock_guard<std::mutex> lock(now_mu);
+                    if (!now.empty()) in_hand = ", now " + now;
+                }
+                char buf[400];
+                std::snprintf(buf, sizeof buf, "atlas: %ld/%zu units (cell references and runs), %ld evaluations, %.0f s%s%s",
+                              units_done.load(), units.size(), n, el, in_hand.c_str(),
                               interrupted ? " (stopping after the units in flight)" : "");
                 line.update(buf, el);
             }
@@ -239,8 +247,15 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
             try {
                 for (const Unit& u : todo) {
                     if (interrupted) break;
+                    {
+                        std::lock_guard<std::mutex> lock(now_mu);
+                        const std::string id = c.cells[u.cell].id();
+                        now = u.reference ? "the random media of " + id : id + " seed " + std::to_string(u.seed);
+                    }
                     record(run_unit(u));
                 }
+                std::lock_guard<std::mutex> lock(now_mu);
+                now.clear();
             } catch (...) {
                 failure = std::current_exception();
             }
