@@ -321,6 +321,50 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
     return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);
 }
 
+ThickSwitchbackBox thick_switchback_box(double height) {
+    return {{0.8 * height, 0.0, 0.8, 0.05, 2.0, 0.0, 0.5}, {height, 0.15, 1.2, 0.3, 8.0 - 1e-9, 1.0, 2.5}};
+}
+
+std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
+                                             double min_gap) {
+    const std::size_t n = base.grains.size();
+    const double W = base.domain.width;
+    const double y0 = p[0], slope = p[1], gap = p[3] * W;
+    const std::size_t legs = std::isfinite(p[4]) ? static_cast<std::size_t>(std::clamp(std::floor(p[4]), 1.0, 1e6)) : 1;
+    double r = 0.0;
+    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double along = centre_distance(p[2], 2.0 * r, min_gap);
+    const double across = along * std::sqrt(3.0) / 2.0;
+    const double channel = std::max(p[6] * 2.0 * r, min_gap);
+    // A leg's grains, its columns across the width (the shifted rows reach half a grain further)
+    // and the rows they need.
+    const std::size_t per_leg = (n + legs - 1) / legs;
+    const double span = W - gap - 2.0 * r - 0.5 * along;
+    const std::size_t columns = span > 0.0 ? 1 + static_cast<std::size_t>(span / (along * std::cos(slope))) : 1;
+    const std::size_t rows = std::max<std::size_t>(1, (per_leg + columns - 1) / columns);
+    const double half = rows > 1 ? 0.5 * along : 0.0;
+    const double thickness = static_cast<double>(rows - 1) * across + 2.0 * r;
+    std::vector<double> x(2 * n);
+    bool right = p[5] < 0.5;
+    double top = y0;  // the current leg's top row at its wall
+    for (std::size_t g = 0; g < n; ++g) {
+        const std::size_t leg = g / per_leg, i = g % per_leg;
+        if (i == 0 && leg > 0) {
+            // Below the last leg's lowest point (its far end), by its thickness and the channel.
+            const std::size_t last_columns = (per_leg + rows - 1) / rows;
+            top -= static_cast<double>(last_columns - 1) * along * std::sin(slope) + thickness + channel;
+            right = !right;
+        }
+        const std::size_t col = i / rows, row = i % rows;
+        const double shift = row % 2 ? half : 0.0;
+        const double s = static_cast<double>(col) * along + shift;
+        x[2 * g] = right ? r + s * std::cos(slope) : W - r - s * std::cos(slope);
+        x[2 * g + 1] = top - s * std::sin(slope) - static_cast<double>(row) * across;
+    }
+    const std::size_t visible = visible_prefix(base, x);
+    return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);
+}
+
 ThickRampBox thick_ramp_box(double width, double height) {
     return {{0.0, 0.5 * height, 0.0, 0.8, 1.0, 0.5}, {width, height, 1.0, 1.3, 6.0 - 1e-9, 4.0}};
 }

@@ -96,6 +96,32 @@ SwitchbackBox switchback_box(double height);
 std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
                                        double min_gap = 0.0);
 
+// Thick switchbacks for dense media with side walls: the given grains, in index order, in `legs`
+// legs of equal grain counts from wall to wall, each leg as many packed rows as its grains need
+// to span the width (grain i of a leg in row i mod rows of column i / rows; the rows sqrt(3)/2 of
+// the spacing apart, every other one half a grain along), the next leg starting against the wall
+// the last ran towards, `channel` below its bottom row. Where the porosity band keeps more grains
+// visible than one-row legs can hold with channels wide enough for a droplet, the legs thicken
+// instead of multiplying. Seven parameters, in this order (thick_switchback_box: the ranges
+// random samples are drawn from):
+//   y0       the first leg's top row, in [0.8 H, H]
+//   slope    each leg's downhill angle, in [0, 0.15] radians
+//   spacing  centre distance of a row's consecutive grains over their mean diameter, in [0.8, 1.2]
+//   gap      the opening left at a leg's end, a fraction of the width, in [0.05, 0.3]
+//   legs     the leg count, the floor of the parameter, in [2, 12)
+//   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
+//   channel  the height between a leg's bottom row and the next leg's top row, in mean grain
+//            diameters, in [0.5, 4]
+// Grains below the bottom (and the ones after them) are hidden under the first; the porosity is
+// then repaired as the ramps' unless min_gap > 0 (then grains and legs keep that gap).
+inline constexpr int kThickSwitchbackParameters = 7;
+struct ThickSwitchbackBox {
+    double lo[kThickSwitchbackParameters], hi[kThickSwitchbackParameters];
+};
+ThickSwitchbackBox thick_switchback_box(double height);
+std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
+                                             double min_gap = 0.0);
+
 // A thick ramp for periodic media: the given grains, in index order, laid as one ramp of `layers`
 // rows stacked below each other (grain k in row k mod layers, column k / layers; each row below
 // the one above by the rows' hexagonal spacing and shifted half a grain along, so that they
@@ -123,9 +149,9 @@ ThickRampBox thick_ramp_box(double width, double height);
 std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double> p, double porosity_floor,
                                       double min_gap = 0.0);
 // How wide the channels between the windings of one touching row of the grains the porosity
-// floor leaves visible would be, wound around the periodic box from top to bottom (once at
-// least), over the grains' mean diameter. The ramp search samples thick ramps where it is below
-// 1.25.
+// floor leaves visible would be, wound around the periodic box (or zigzagged from wall to wall)
+// from top to bottom, once at least, over the grains' mean diameter. The ramp search samples
+// thick ramps (thick switchbacks between walls) where it is below 1.25.
 double one_row_channel(const Medium& base, double porosity_floor);
 
 // The repair's floor for an objective over base's full layout: the lowest porosity its

@@ -27,7 +27,7 @@ const SettingsTable<RampSearchSettings>& ramp_search_table() {
         t.integer("patience", &S::patience, 1, 1000, "phase 2: iterations without improvement before ramp_step halves");
         t.real("switchbacks", &S::switchbacks, closed(0.0, 1.0),
                "phase 1, media with side walls: the share of samples that are switchbacks (legs from wall to wall, "
-               "alternating direction) instead of ramps");
+               "alternating direction; on media too dense for one row, thick legs of packed rows) instead of ramps");
         t.real("thick", &S::thick, closed(0.0, 1.0),
                "phase 1, periodic media whose visible grains, wound in one row, would leave channels narrower than "
                "1.25 grain diameters: the share of samples that are thick ramps (1 to 5 rows stacked) instead of ramps");
@@ -52,7 +52,7 @@ OptimizerSpec ramp_search_spec() {
         "are. Between side walls, where a ramp cannot wind around the box, a share `switchbacks` of the samples are "
         "switchbacks instead: legs from wall to wall that alternate direction and hand the droplet down; where the "
         "porosity keeps more grains visible than one ramp can wind without channels narrower than 1.25 grains, a share "
-        "`thick` are thick ramps of 1 to 5 rows. Phase 1 "
+        "`thick` are thick ramps of 1 to 5 rows (between walls, the switchbacks' legs are packed rows). Phase 1 "
         "samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
         "(accept-if-better, the step halved after `patience` idle iterations); phase 3, the path-guided search over "
         "the grains themselves, takes what is left of the budget. The phases' sizes are settings, not shares of the "
@@ -71,7 +71,8 @@ constexpr std::uint64_t kRefineStreams = 5ull << 60;
 // Whether sample i is a switchback or a thick ramp: its own stream, so that the ramp samples do
 // not depend on the shares.
 constexpr std::uint64_t kKindStreams = 7ull << 60;
-constexpr int kThick = -1;  // Ramps::count of a thick ramp
+constexpr int kThick = -1;            // Ramps::count of a thick ramp
+constexpr int kThickSwitchback = -2;  // ... and of a thick switchback
 // Thick ramps are sampled where one row's channels would be narrower than this many grain
 // diameters (one_row_channel).
 constexpr double kThickBelow = 1.25;
@@ -86,6 +87,10 @@ RampBox ramp_box(int ramps, double width, double height) {
         const SwitchbackBox s = switchback_box(height);
         return {{s.lo, s.lo + kSwitchbackParameters}, {s.hi, s.hi + kSwitchbackParameters}};
     }
+    if (ramps == kThickSwitchback) {
+        const ThickSwitchbackBox t = thick_switchback_box(height);
+        return {{t.lo, t.lo + kThickSwitchbackParameters}, {t.hi, t.hi + kThickSwitchbackParameters}};
+    }
     if (ramps == kThick) {
         const ThickRampBox t = thick_ramp_box(width, height);
         return {{t.lo, t.lo + kThickRampParameters}, {t.hi, t.hi + kThickRampParameters}};
@@ -97,8 +102,8 @@ RampBox ramp_box(int ramps, double width, double height) {
     return b;
 }
 
-// A candidate of phase 1 or 2: its ramp count (0: a switchback, kThick: a thick ramp),
-// parameters and decoded layout.
+// A candidate of phase 1 or 2: its ramp count (0: a switchback, kThick: a thick ramp,
+// kThickSwitchback: a thick switchback), parameters and decoded layout.
 struct Ramps {
     int count = 0;
     std::vector<double> p;
@@ -128,9 +133,11 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
         const double porosity_floor = ramp_porosity_floor(ev.objective(), base);
         const auto decode = [&](Ramps& c) {
             const double gap = ev.objective().min_gap();
-            const std::vector<double> xy = c.count == 0        ? decode_switchbacks(base, c.p, porosity_floor, gap)
-                                           : c.count == kThick ? decode_thick_ramp(base, c.p, porosity_floor, gap)
-                                                               : decode_ramps(base, c.count, c.p, porosity_floor, gap);
+            const std::vector<double> xy =
+                c.count == 0                  ? decode_switchbacks(base, c.p, porosity_floor, gap)
+                : c.count == kThick           ? decode_thick_ramp(base, c.p, porosity_floor, gap)
+                : c.count == kThickSwitchback ? decode_thick_switchbacks(base, c.p, porosity_floor, gap)
+                                              : decode_ramps(base, c.count, c.p, porosity_floor, gap);
             c.layout = space.start;
             for (std::size_t g = 0; g < grains.size(); ++g) {
                 c.layout[grains[g].cx] = xy[2 * g];
@@ -154,11 +161,12 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             return a.e.fitness > b.e.fitness;
         };
         const std::size_t K = static_cast<std::size_t>(s_.polish.batch);
-        // Thick ramps only where one row of the visible grains would wind too tightly: elsewhere
-        // the samples are what they were without them. The ratio depends on the porosity
+        // Thick ramps (thick switchbacks between walls) only where one row of the visible grains
+        // would wind (or zigzag) too tightly: elsewhere the samples are what they were without them. The ratio depends on the porosity
         // alone, nearly (windings go as 1/r, the grain as r): from 1.4 to 1.6 at porosity 0.7
         // (the default media, which it leaves alone), 0.8 to 1.0 at 0.6, 0.5 to 0.65 at 0.5.
-        const double thick = base.domain.periodic_x && one_row_channel(base, porosity_floor) < kThickBelow ? s_.thick : 0.0;
+        const bool dense = one_row_channel(base, porosity_floor) < kThickBelow;
+        const double thick = base.domain.periodic_x && dense ? s_.thick : 0.0;
         // Phase 1: random ramp layouts [from, to), K per batch, appended to 'pool' as evaluated.
         const auto sample = [&](long from, long to, std::vector<Ramps>& pool) {
             for (long i = from; i < to && !ev.stopped();) {
@@ -169,7 +177,7 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                     const double share = base.domain.periodic_x ? thick : s_.switchbacks;
                     const bool other = share > 0.0 &&
                                        RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() < share;
-                    c.count = other ? (base.domain.periodic_x ? kThick : 0)
+                    c.count = other ? (base.domain.periodic_x ? kThick : dense ? kThickSwitchback : 0)
                                     : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
                     const RampBox box = ramp_box(c.count, base.domain.width, height);
                     for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));

@@ -12,7 +12,8 @@
 //      direction, objectives/chain_encoding.hpp), drawn in their own box; on a periodic medium
 //      whose visible grains, wound in one row from top to bottom, would leave channels narrower
 //      than 1.25 grain diameters between the windings, a share `thick` are thick ramps instead (1 to 5 rows
-//      stacked: fewer windings, wider channels), drawn in theirs;
+//      stacked: fewer windings, wider channels), drawn in theirs; on such a medium with side
+//      walls the switchbacks are thick (legs of packed rows, objectives/chain_encoding.hpp);
 //   2. refine: from each of the `elites` best samples in turn, accept-if-better over the ramp
 //      parameters (K candidates per iteration, each parameter moved uniformly in +-step x its box
 //      width, the step halved after `patience` iterations without improvement), `refine`

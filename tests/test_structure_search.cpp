@@ -262,6 +262,15 @@ TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightl
     EXPECT_NE(trace("d0"), trace("d5"));
     EXPECT_EQ(trace("d5"), trace("d5b"));
     EXPECT_EQ(best("d5")["medium"], best("d5b")["medium"]);
+    // Between walls at that porosity the switchbacks are thick: the same on 1 and 2 threads.
+    ASSERT_EQ(run("generate --porosity 0.6 --walls --seed 1 --out " + path("dw.json")).code, 0);
+    const auto walls = [&](const std::string& out, const std::string& threads) {
+        return "search --quiet --medium " + path("dw.json") + " --config " + config(ramps(0.0), budget) + " --out " +
+               path(out) + " --threads " + threads;
+    };
+    ASSERT_EQ(run(walls("w1", "1")).code, 0);
+    ASSERT_EQ(run(walls("w2", "2")).code, 0);
+    EXPECT_EQ(trace("w1"), trace("w2"));
 }
 
 TEST_F(StructureSearch, MapElitesExportsItsArchive) {
@@ -613,6 +622,41 @@ TEST(ThickRampEncoding, HidesWhatGoesBelowTheBottomAndKeepsTheMinimumGap) {
             dx = std::min(dx, std::abs(dx - 1.0));  // periodic
             EXPECT_GE(std::hypot(dx, g[2 * a + 1] - g[2 * b + 1]) - 0.04, gap - 1e-12) << a << " " << b;
         }
+}
+
+TEST(SwitchbackEncoding, ThickLegsSpanTheWidthInPackedRowsAndClearTheLegBelow) {
+    const Medium m = walls_medium(90, 0.02);
+    // 3 horizontal legs (the floor of 3.5) of 30 grains from the left wall at y = 0.9, touching
+    // grains, ending 0.2 short of the far wall, channels of two grain diameters.
+    const std::vector<double> p = {0.9, 0.0, 1.0, 0.2, 3.5, 0.0, 2.0};
+    const std::vector<double> x = decode_thick_switchbacks(m, p, 0.0);
+    ASSERT_EQ(x.size(), 180u);
+    EXPECT_DOUBLE_EQ(x[0], 0.02);
+    EXPECT_DOUBLE_EQ(x[1], 0.9);
+    // Columns 0.04 apart across 1 - 0.2 - 0.04 - 0.02 of width: 19, so 30 grains need 2 rows.
+    const double across = 0.04 * std::sqrt(3.0) / 2.0;
+    for (std::size_t g = 0; g < 90; ++g) {
+        const std::size_t leg = g / 30, i = g % 30;
+        const bool right = leg % 2 == 0;
+        const double gx = x[2 * g], gy = x[2 * g + 1];
+        // The leg ends short of the wall it runs towards: the droplet falls through there.
+        if (right) EXPECT_LE(gx + 0.02, 0.8 + 1e-12) << g;
+        else EXPECT_GE(gx - 0.02, 0.2 - 1e-12) << g;
+        EXPECT_DOUBLE_EQ(gy, 0.9 - static_cast<double>(leg) * (across + 0.04 + 0.08) - static_cast<double>(i % 2) * across)
+            << g;
+        if (i % 2 == 1)  // the second row: half a grain along, touching the grain above
+            EXPECT_NEAR(std::hypot(gx - x[2 * g - 2], gy - x[2 * g - 1]), 0.04, 1e-12) << g;
+        if (i == 0) EXPECT_DOUBLE_EQ(gx, right ? 0.02 : 0.98) << g;  // each leg against its wall
+    }
+    // Legs that do not fit: what goes below the bottom sits on the first grain.
+    std::vector<double> q = p;
+    q[0] = 0.3;
+    const std::vector<double> low = decode_thick_switchbacks(m, q, 0.0);
+    std::size_t visible = 1;
+    while (visible < 90 && !(low[2 * visible] == low[0] && low[2 * visible + 1] == low[1])) ++visible;
+    ASSERT_LT(visible, 90u);
+    for (std::size_t g = 0; g < visible; ++g) EXPECT_GE(low[2 * g + 1], 0.02) << g;
+    for (std::size_t g = visible; g < 90; ++g) EXPECT_EQ(low[2 * g + 1], low[1]) << g;
 }
 
 TEST(ThickRampEncoding, OneRowChannelDependsOnThePorosityNotTheGrainSize) {
