@@ -89,9 +89,12 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
 // (the fewest trailing visible grains hidden under the first, by bisection), unless min_gap > 0:
 // then consecutive grains and legs keep at least that surface gap and nothing more is hidden.
 inline constexpr int kSwitchbackParameters = 6;
-struct SwitchbackBox {
-    double lo[kSwitchbackParameters], hi[kSwitchbackParameters];
+// The ranges an encoding's random samples are drawn from, parameter by parameter.
+template <int N>
+struct ParameterBox {
+    double lo[N], hi[N];
 };
+using SwitchbackBox = ParameterBox<kSwitchbackParameters>;
 SwitchbackBox switchback_box(double height);
 std::vector<double> decode_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
                                        double min_gap = 0.0);
@@ -115,9 +118,7 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
 // Grains below the bottom (and the ones after them) are hidden under the first; the porosity is
 // then repaired as the ramps' unless min_gap > 0 (then grains and legs keep that gap).
 inline constexpr int kThickSwitchbackParameters = 7;
-struct ThickSwitchbackBox {
-    double lo[kThickSwitchbackParameters], hi[kThickSwitchbackParameters];
-};
+using ThickSwitchbackBox = ParameterBox<kThickSwitchbackParameters>;
 ThickSwitchbackBox thick_switchback_box(double height);
 std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const double> p, double porosity_floor,
                                              double min_gap = 0.0);
@@ -142,9 +143,7 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
 // With min_gap > 0 the grains keep at least that surface gap in and across rows and windings,
 // and nothing more is hidden.
 inline constexpr int kThickRampParameters = 6;
-struct ThickRampBox {
-    double lo[kThickRampParameters], hi[kThickRampParameters];
-};
+using ThickRampBox = ParameterBox<kThickRampParameters>;
 ThickRampBox thick_ramp_box(double width, double height);
 std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double> p, double porosity_floor,
                                       double min_gap = 0.0);

@@ -81,20 +81,15 @@ constexpr double kThickBelow = 1.25;
 struct RampBox {
     std::vector<double> lo, hi;
 };
+template <int N>
+RampBox box_of(const ParameterBox<N>& p) {
+    return {{p.lo, p.lo + N}, {p.hi, p.hi + N}};
+}
 RampBox ramp_box(int ramps, double width, double height) {
+    if (ramps == 0) return box_of(switchback_box(height));
+    if (ramps == kThickSwitchback) return box_of(thick_switchback_box(height));
+    if (ramps == kThick) return box_of(thick_ramp_box(width, height));
     RampBox b;
-    if (ramps == 0) {  // a switchback
-        const SwitchbackBox s = switchback_box(height);
-        return {{s.lo, s.lo + kSwitchbackParameters}, {s.hi, s.hi + kSwitchbackParameters}};
-    }
-    if (ramps == kThickSwitchback) {
-        const ThickSwitchbackBox t = thick_switchback_box(height);
-        return {{t.lo, t.lo + kThickSwitchbackParameters}, {t.hi, t.hi + kThickSwitchbackParameters}};
-    }
-    if (ramps == kThick) {
-        const ThickRampBox t = thick_ramp_box(width, height);
-        return {{t.lo, t.lo + kThickRampParameters}, {t.hi, t.hi + kThickRampParameters}};
-    }
     for (int c = 0; c < ramps; ++c) {
         b.lo.insert(b.lo.end(), {0.0, 0.0, -std::numbers::pi, 0.5, 0.0});
         b.hi.insert(b.hi.end(), {width, height, 0.0, 1.5, 1.0});
