@@ -165,6 +165,12 @@ std::vector<double> repair_porosity(const Medium& base, std::vector<double> x, c
     return hidden(hi);
 }
 
+double mean_radius(const Medium& base) {
+    double r = 0.0;
+    for (const Grain& g : base.grains) r += g.r / static_cast<double>(base.grains.size());
+    return r;
+}
+
 // The first grain after the first one whose centre is below the bottom (further than its radius
 // from it): the grains before it are the visible prefix of a layout laid from the top down.
 std::size_t visible_prefix(const Medium& base, const std::vector<double>& x) {
@@ -331,8 +337,7 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
     const double W = base.domain.width;
     const double y0 = p[0], slope = p[1], gap = p[3] * W;
     const std::size_t legs = std::isfinite(p[4]) ? static_cast<std::size_t>(std::clamp(std::floor(p[4]), 1.0, 1e6)) : 1;
-    double r = 0.0;
-    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double r = mean_radius(base);
     const double along = centre_distance(p[2], 2.0 * r, min_gap);
     const double across = along * std::sqrt(3.0) / 2.0;
     const double channel = std::max(p[6] * 2.0 * r, min_gap);
@@ -372,11 +377,10 @@ ThickRampBox thick_ramp_box(double width, double height) {
 std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double> p, double porosity_floor,
                                       double min_gap) {
     const std::size_t n = base.grains.size();
-    const double W = base.domain.width, H = base.domain.height;
+    const double W = base.domain.width;
     const std::size_t layers =
         std::isfinite(p[4]) ? static_cast<std::size_t>(std::clamp(std::floor(p[4]), 1.0, 64.0)) : 1;
-    double r = 0.0;
-    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double r = mean_radius(base);
     const double along = centre_distance(p[3], 2.0 * r, min_gap);
     // Hexagonal rows, sqrt(3)/2 of the along distance apart: with min_gap, grains of adjacent
     // rows (half a step along, that far across) are then `along` apart too.
@@ -404,8 +408,7 @@ double one_row_channel(const Medium& base, double porosity_floor) {
     const std::size_t n = base.grains.size();
     if (n == 0) return 1e300;
     const double W = base.domain.width, H = base.domain.height;
-    double r = 0.0;
-    for (const Grain& g : base.grains) r += g.r / static_cast<double>(n);
+    const double r = mean_radius(base);
     const double visible = std::min(static_cast<double>(n), (1.0 - porosity_floor) * W * H / (std::numbers::pi * r * r));
     const double windings = 2.0 * r * visible / W;
     return (H / std::max(windings, 1.0) - 2.0 * r) / (2.0 * r);

@@ -250,8 +250,8 @@ TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightl
     ASSERT_EQ(run(search("p5", config(ramps(0.5), budget))).code, 0);
     EXPECT_EQ(trace("p0"), trace("p5"));
     // Porosity 0.6: under 1 grain wide; half the samples are thick ramps, the same on 1 and 2
-    // threads.
-    ASSERT_EQ(run("generate --porosity 0.6 --seed 2 --out " + path("d.json")).code, 0);
+    // threads. (Seed 1: its start layout is feasible, so that every run, however short, has a best.)
+    ASSERT_EQ(run("generate --porosity 0.6 --seed 1 --out " + path("d.json")).code, 0);
     const auto dense = [&](const std::string& out, double share, const std::string& threads) {
         return "search --quiet --medium " + path("d.json") + " --config " + config(ramps(share), budget) + " --out " +
                path(out) + " --threads " + threads;
