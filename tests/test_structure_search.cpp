@@ -644,9 +644,12 @@ TEST(SwitchbackEncoding, ThickLegsSpanTheWidthInPackedRowsAndClearTheLegBelow) {
         else EXPECT_GE(gx - 0.02, 0.2 - 1e-12) << g;
         EXPECT_DOUBLE_EQ(gy, 0.9 - static_cast<double>(leg) * (across + 0.04 + 0.08) - static_cast<double>(i % 2) * across)
             << g;
-        if (i % 2 == 1)  // the second row: half a grain along, touching the grain above
+        if (i % 2 == 1) {  // the second row: half a grain along, touching the grain above
             EXPECT_NEAR(std::hypot(gx - x[2 * g - 2], gy - x[2 * g - 1]), 0.04, 1e-12) << g;
-        if (i == 0) EXPECT_DOUBLE_EQ(gx, right ? 0.02 : 0.98) << g;  // each leg against its wall
+        }
+        if (i == 0) {  // each leg against its wall
+            EXPECT_DOUBLE_EQ(gx, right ? 0.02 : 0.98) << g;
+        }
     }
     // Legs that do not fit: what goes below the bottom sits on the first grain.
     std::vector<double> q = p;
