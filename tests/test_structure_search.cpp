@@ -68,6 +68,12 @@ protected:
     std::string search(const std::string& out, const std::string& cfg, const std::string& extra = "") const {
         return "search --quiet --medium " + path("m.json") + " --config " + cfg + " --out " + path(out) + " " + extra;
     }
+    // The same over another medium of the test's folder, on 'threads' threads.
+    std::string search_on(const std::string& medium, const std::string& out, const std::string& cfg,
+                          const std::string& threads) const {
+        return "search --quiet --medium " + path(medium) + " --config " + cfg + " --out " + path(out) + " --threads " +
+               threads;
+    }
     // trace.csv without its wall-clock column.
     std::vector<std::string> trace(const std::string& out) const {
         std::vector<std::string> rows;
@@ -212,12 +218,15 @@ TEST_F(StructureSearch, PathGuidedMapElitesBeamAndRampSearchImproveTheHeldOutTOf
     }
 }
 
+// The ramp search with phases small enough for 24 evaluations and one sample share set.
+Method ramp_search_with(const std::string& share_name, double share) {
+    return Method{"ramps-" + share_name + std::to_string(static_cast<int>(share * 10)),
+                  R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, ")" +
+                      share_name + R"(": )" + std::to_string(share) + "}"};
+}
+
 TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
-    const auto ramps = [&](double share) {
-        return Method{"ramps-sb" + std::to_string(static_cast<int>(share * 10)),
-                      R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, "switchbacks": )" +
-                          std::to_string(share) + "}"};
-    };
+    const auto ramps = [](double share) { return ramp_search_with("switchbacks", share); };
     const long budget = 24 / kShrink;  // 8 under the sanitizers: samples only
     // Periodic sides: the share changes nothing.
     ASSERT_EQ(run(search("p0", config(ramps(0.0), budget))).code, 0);
@@ -226,8 +235,7 @@ TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
     // Side walls: half the samples are switchbacks, the same on 1 and 2 threads.
     ASSERT_EQ(run("generate --porosity 0.8 --walls --seed 2 --out " + path("w.json")).code, 0);
     const auto walls = [&](const std::string& out, double share, const std::string& threads) {
-        return "search --quiet --medium " + path("w.json") + " --config " + config(ramps(share), budget) + " --out " +
-               path(out) + " --threads " + threads;
+        return search_on("w.json", out, config(ramps(share), budget), threads);
     };
     ASSERT_EQ(run(walls("w0", 0.0, "2")).code, 0);
     ASSERT_EQ(run(walls("w5", 0.5, "1")).code, 0);
@@ -238,11 +246,7 @@ TEST_F(StructureSearch, RampSearchSamplesSwitchbacksOnlyBetweenWalls) {
 }
 
 TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightly) {
-    const auto ramps = [&](double share) {
-        return Method{"ramps-th" + std::to_string(static_cast<int>(share * 10)),
-                      R"("optimizer": "ramp-search", "optimizer_settings": {"batch": 3, "samples": 12, "elites": 2, "refine": 6, "thick": )" +
-                          std::to_string(share) + "}"};
-    };
+    const auto ramps = [](double share) { return ramp_search_with("thick", share); };
     const long budget = 24 / kShrink;
     // Porosity 0.8: one row of the grains winds with channels 2.7 grains wide; the share
     // changes nothing.
@@ -253,8 +257,7 @@ TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightl
     // threads. (Seed 1: its start layout is feasible, so that every run, however short, has a best.)
     ASSERT_EQ(run("generate --porosity 0.6 --seed 1 --out " + path("d.json")).code, 0);
     const auto dense = [&](const std::string& out, double share, const std::string& threads) {
-        return "search --quiet --medium " + path("d.json") + " --config " + config(ramps(share), budget) + " --out " +
-               path(out) + " --threads " + threads;
+        return search_on("d.json", out, config(ramps(share), budget), threads);
     };
     ASSERT_EQ(run(dense("d0", 0.0, "2")).code, 0);
     ASSERT_EQ(run(dense("d5", 0.5, "1")).code, 0);
@@ -264,12 +267,8 @@ TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightl
     EXPECT_EQ(best("d5")["medium"], best("d5b")["medium"]);
     // Between walls at that porosity the switchbacks are thick: the same on 1 and 2 threads.
     ASSERT_EQ(run("generate --porosity 0.6 --walls --seed 1 --out " + path("dw.json")).code, 0);
-    const auto walls = [&](const std::string& out, const std::string& threads) {
-        return "search --quiet --medium " + path("dw.json") + " --config " + config(ramps(0.0), budget) + " --out " +
-               path(out) + " --threads " + threads;
-    };
-    ASSERT_EQ(run(walls("w1", "1")).code, 0);
-    ASSERT_EQ(run(walls("w2", "2")).code, 0);
+    ASSERT_EQ(run(search_on("dw.json", "w1", config(ramps(0.0), budget), "1")).code, 0);
+    ASSERT_EQ(run(search_on("dw.json", "w2", config(ramps(0.0), budget), "2")).code, 0);
     EXPECT_EQ(trace("w1"), trace("w2"));
 }
 
