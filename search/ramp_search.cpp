@@ -156,12 +156,15 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             return a.e.fitness > b.e.fitness;
         };
         const std::size_t K = static_cast<std::size_t>(s_.polish.batch);
-        // Thick ramps (thick switchbacks between walls) only where one row of the visible grains
-        // would wind (or zigzag) too tightly: elsewhere the samples are what they were without them. The ratio depends on the porosity
-        // alone, nearly (windings go as 1/r, the grain as r): from 1.4 to 1.6 at porosity 0.7
-        // (the default media, which it leaves alone), 0.8 to 1.0 at 0.6, 0.5 to 0.65 at 0.5.
+        // The samples that are not ramps: switchbacks between walls, and where one row of the
+        // visible grains would wind (or zigzag) too tightly, thick ramps or thick switchbacks;
+        // elsewhere the samples are what they were without them. The ratio depends on the
+        // porosity alone, nearly (windings go as 1/r, the grain as r): from 1.4 to 1.6 at porosity
+        // 0.7 (the default media, which it leaves alone), 0.8 to 1.0 at 0.6, 0.5 to 0.65 at 0.5.
+        const bool periodic = base.domain.periodic_x;
         const bool dense = one_row_channel(base, porosity_floor) < kThickBelow;
-        const double thick = base.domain.periodic_x && dense ? s_.thick : 0.0;
+        const double other_share = periodic ? (dense ? s_.thick : 0.0) : s_.switchbacks;
+        const int other_kind = periodic ? kThick : dense ? kThickSwitchback : 0;
         // Phase 1: random ramp layouts [from, to), K per batch, appended to 'pool' as evaluated.
         const auto sample = [&](long from, long to, std::vector<Ramps>& pool) {
             for (long i = from; i < to && !ev.stopped();) {
@@ -169,11 +172,9 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 for (; batch.size() < K && i < to; ++i) {
                     RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
                     Ramps c;
-                    const double share = base.domain.periodic_x ? thick : s_.switchbacks;
-                    const bool other = share > 0.0 &&
-                                       RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() < share;
-                    c.count = other ? (base.domain.periodic_x ? kThick : dense ? kThickSwitchback : 0)
-                                    : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
+                    const bool other = other_share > 0.0 &&
+                                       RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() < other_share;
+                    c.count = other ? other_kind : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
                     const RampBox box = ramp_box(c.count, base.domain.width, height);
                     for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
                     if (other) {
