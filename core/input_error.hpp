@@ -22,4 +22,9 @@ private:
     std::string problem_;
 };
 
+// Throws InputError(field, "must be " + range) unless ok: a config's range check in one line.
+inline void require(bool ok, const std::string& field, const std::string& range) {
+    if (!ok) throw InputError(field, "must be " + range);
+}
+
 }  // namespace droptort

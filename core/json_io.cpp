@@ -20,7 +20,6 @@ void check_schema(JsonObject& o, const char* expected) {
 }
 
 // NaN and infinities have no JSON form; they are written as null.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
 
@@ -156,8 +155,8 @@ json result_to_json(const DropletResult& r, double porosity, const SimParams& p)
     json j = {
         {"schema", kResultSchema},
         {"status", to_string(r.status)},
-        {"tortuosity", number(r.tortuosity)},
-        {"path_length", number(r.path_length)},
+        {"tortuosity", finite_or_null(r.tortuosity)},
+        {"path_length", finite_or_null(r.path_length)},
         {"steps", r.steps},
         {"sim_time", r.sim_time},
         {"x0", r.x0},

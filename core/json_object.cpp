@@ -1,6 +1,7 @@
 #include "core/json_object.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 
 #include "core/input_error.hpp"
@@ -24,6 +25,14 @@ const nlohmann::json& JsonObject::need(const char* key) {
     const nlohmann::json* v = raw(key);
     if (!v) throw InputError(path_of(key), "is required but missing");
     return *v;
+}
+
+nlohmann::json finite_or_null(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+double number_or_nan(const nlohmann::json& j) {
+    return j.is_null() ? NAN : j.get<double>();
 }
 
 double json_double(const nlohmann::json& v, const std::string& path) {

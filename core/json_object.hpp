@@ -48,4 +48,9 @@ std::string schema_of(const nlohmann::json& j);
 // A number as error messages show it: the shortest text that reads back exactly.
 std::string number_text(double v);
 
+// A double as written files hold it: a finite one as a number, NaN and infinities as null
+// (JSON has neither); number_or_nan reads such a value back, null as NaN.
+nlohmann::json finite_or_null(double v);
+double number_or_nan(const nlohmann::json& j);
+
 }  // namespace droptort

@@ -25,6 +25,7 @@
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/ctrl_c.hpp"
+#include "python/binding_helpers.hpp"
 #include "python/search_bindings.hpp"
 
 namespace py = pybind11;
@@ -37,14 +38,6 @@ std::unique_ptr<tbb::global_control> thread_limit(int threads) {
     if (threads == 0) return nullptr;
     return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                  static_cast<std::size_t>(threads));
-}
-
-nlohmann::json parse_json(const std::string& text, const std::string& what) {
-    try {
-        return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(what, std::string("is not valid JSON: ") + e.what());
-    }
 }
 
 // Medium JSON in, the same medium validated with its measured porosity out.
@@ -80,13 +73,6 @@ std::string generate(double porosity, int count, double radius, double radius_ma
 
 std::string default_params() {
     return params_to_json(SimParams{}).dump();
-}
-
-template <class T>
-py::array_t<T> to_array(const std::vector<T>& v) {
-    py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a;
 }
 
 // simulate_droplets (the batch kernel without recordings) over x0, in chunks so that Ctrl-C

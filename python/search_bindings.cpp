@@ -23,6 +23,7 @@
 #include "core/union_area.hpp"
 #include "experiments/search/search_folder.hpp"
 #include "objectives/search_objective.hpp"
+#include "python/binding_helpers.hpp"
 #include "search/eval_record.hpp"
 #include "search/evaluator.hpp"
 #include "search/registry.hpp"
@@ -35,24 +36,9 @@ namespace droptort {
 
 namespace {
 
-nlohmann::json parse_json(const std::string& text, const std::string& what) {
-    try {
-        return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(what, std::string("is not valid JSON: ") + e.what());
-    }
-}
-
 py::object json_to_py(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 nlohmann::json py_to_json(const py::handle& o, const std::string& what) {
     return parse_json(py::module_::import("json").attr("dumps")(o).cast<std::string>(), what);
-}
-
-template <class T>
-py::array_t<T> to_array(const std::vector<T>& v) {
-    py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    return a;
 }
 
 // Rows of candidates from a 2-d array (n, d) or a 1-d array (one candidate), checked against d.

@@ -26,7 +26,9 @@ std::uint64_t hash_candidate(std::span<const double> x) {
 namespace {
 
 // JSON of one field's value, and its strict reading.
-nlohmann::json to_json_value(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json to_json_value(double v) {
+    return finite_or_null(v);
+}
 template <class T>
 nlohmann::json to_json_value(const T& v) {
     return nlohmann::json(v);

@@ -391,7 +391,9 @@ TEST(BatchKernel, APooledGroupSplitsOverIdleThreadsWithTheSameBits) {
     const auto got = simulate_droplet_groups(std::span<const DropletGroup>(&g, 1), SimParams{}, SimOptions{}, &stats);
     for (std::size_t i = 0; i < x0.size(); ++i)
         expect_identical(got[0].drops[i], simulate_droplet(m, grid, SimParams{}, x0[i]), "start " + std::to_string(i));
-    if (tbb::this_task_arena::max_concurrency() >= 2) EXPECT_GT(stats.splits, 0);
+    if (tbb::this_task_arena::max_concurrency() >= 2) {
+        EXPECT_GT(stats.splits, 0);
+    }
 }
 
 // The step a stop rule decides at, computed from every droplet's full result: the first step
@@ -450,8 +452,9 @@ TEST(BatchKernel, AStopRuleDecidesAtTheSameStepWhateverTheSchedule) {
             }
             // Droplets that run past the decision are dropped there (not all: one that ended
             // before the decision was known is simply left out).
-            if (std::any_of(full.begin(), full.end(), [&](const DropletResult& d) { return d.steps > want; }))
+            if (std::any_of(full.begin(), full.end(), [&](const DropletResult& d) { return d.steps > want; })) {
                 EXPECT_GT(cut, 0) << sc.name;
+            }
         }
     }
 }

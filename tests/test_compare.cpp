@@ -120,7 +120,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
 }
 
 // A CSV without the columns whose name starts with "wall".
-std::vector<std::vector<std::string>> without_wall(const std::string& text) {
+std::vector<std::vector<std::string>> rows_without_wall(const std::string& text) {
     auto rows = csv_rows(text);
     if (rows.empty()) return rows;
     std::vector<std::size_t> keep;
@@ -168,8 +168,8 @@ class CompareCli : public test::CliTest {
     }
     void expect_same_outputs(const std::string& a, const std::string& b) const {
         for (const char* f : {"traces.csv", "runs.csv"})
-            EXPECT_EQ(without_wall(slurp(path(a + "/" + f))),
-                      without_wall(slurp(path(b + "/" + f))))
+            EXPECT_EQ(rows_without_wall(slurp(path(a + "/" + f))),
+                      rows_without_wall(slurp(path(b + "/" + f))))
                 << f;
         for (const char* f : {"curves.csv", "ecdf.csv"})
             EXPECT_EQ(slurp(path(a + "/" + f)), slurp(path(b + "/" + f))) << f;

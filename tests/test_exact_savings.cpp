@@ -225,19 +225,32 @@ TEST(ExactSavings, EachSavingAloneAndAllMakeTheSameDecisions) {
             const Outcome got = search(c, s, label == "all" ? 1 : 2);
             expect_same_decisions(ref, got, name + ", " + label);
             const auto n = shortcuts_taken(got);
-            if (!s.stop_decided) EXPECT_EQ(n.count("stopped"), 0u) << name << ", " << label;
-            if (!s.skip_decided) EXPECT_EQ(n.count("skipped"), 0u) << name << ", " << label;
-            if (!s.recorded_paths) EXPECT_EQ(got.probes_served, 0) << name << ", " << label;
-            if (c.objective.infeasible == "penalty") EXPECT_TRUE(n.empty()) << name << ", " << label;
+            if (!s.stop_decided) {
+                EXPECT_EQ(n.count("stopped"), 0u) << name << ", " << label;
+            }
+            if (!s.skip_decided) {
+                EXPECT_EQ(n.count("skipped"), 0u) << name << ", " << label;
+            }
+            if (!s.recorded_paths) {
+                EXPECT_EQ(got.probes_served, 0) << name << ", " << label;
+            }
+            if (c.objective.infeasible == "penalty") {
+                EXPECT_TRUE(n.empty()) << name << ", " << label;
+            }
             if (label == "all") {
                 for (const auto& [k, count] : n) taken[c.optimizer + " " + k] += count;
                 served += got.probes_served;
                 served_by[c.optimizer] += got.probes_served;
                 // What recorded paths save: a probe's simulation of the candidate, each time.
-                if (got.probes_served > 0) EXPECT_GT(got.probe_steps_saved, 0) << name;
+                if (got.probes_served > 0) {
+                    EXPECT_GT(got.probe_steps_saved, 0) << name;
+                }
                 // MAP-Elites keeps a new elite's recording instead of probing it when chosen.
-                if (c.optimizer == "map-elites") EXPECT_LT(got.probes, ref.probes) << name;
-                else EXPECT_EQ(got.probes, ref.probes) << name;
+                if (c.optimizer == "map-elites") {
+                    EXPECT_LT(got.probes, ref.probes) << name;
+                } else {
+                    EXPECT_EQ(got.probes, ref.probes) << name;
+                }
             }
         }
         // All on two threads too.

@@ -21,15 +21,12 @@ namespace {
 
 using nlohmann::json;
 
-std::string fixed(double v, int digits) {
+std::string fixed_or_dash(double v, int digits) {
     if (!std::isfinite(v)) return "-";
     char b[40];
     std::snprintf(b, sizeof b, "%.*f", digits, v);
     return b;
 }
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double num_of(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
 
 std::vector<double> numbers(JsonObject& o, const char* key, std::vector<double> fallback, double lo, double hi,
                             bool lo_open) {
@@ -358,9 +355,16 @@ AtlasRun atlas_run_from_json(const json& j, const std::string& where) {
 }
 
 json atlas_reference_to_json(const CellReference& r) {
-    return {{"kind", "reference"}, {"cell", r.cell},      {"media", r.media},     {"media_with_exits", r.media_with_exits},
-            {"droplets", r.droplets}, {"stuck", r.stuck}, {"failed", r.failed}, {"mean_t", num(r.mean_t)},
-            {"se_t", num(r.se_t)},   {"porosity", num(r.porosity)}};
+    return {{"kind", "reference"},
+            {"cell", r.cell},
+            {"media", r.media},
+            {"media_with_exits", r.media_with_exits},
+            {"droplets", r.droplets},
+            {"stuck", r.stuck},
+            {"failed", r.failed},
+            {"mean_t", finite_or_null(r.mean_t)},
+            {"se_t", finite_or_null(r.se_t)},
+            {"porosity", finite_or_null(r.porosity)}};
 }
 
 CellReference atlas_reference_from_json(const json& j, const std::string& where) {
@@ -377,9 +381,9 @@ CellReference atlas_reference_from_json(const json& j, const std::string& where)
     o.get("droplets", r.droplets);
     o.get("stuck", r.stuck);
     o.get("failed", r.failed);
-    r.mean_t = num_of(o.need("mean_t"));
-    r.se_t = num_of(o.need("se_t"));
-    r.porosity = num_of(o.need("porosity"));
+    r.mean_t = number_or_nan(o.need("mean_t"));
+    r.se_t = number_or_nan(o.need("se_t"));
+    r.porosity = number_or_nan(o.need("porosity"));
     o.finish();
     return r;
 }
@@ -436,12 +440,12 @@ AtlasOutputs atlas_outputs(const AtlasConfig& c, const std::vector<AtlasRun>& ru
         csv << cell.id() << "," << g17(cell.porosity) << "," << g17(cell.radius) << "," << (cell.walls ? "walls" : "periodic")
             << "," << g17(cell.gap) << "," << r->grains << "," << g17(r->start_porosity) << "," << r->seed << ","
             << (r->best.value("found", true) ? 1 : 0) << "," << r->best["evaluations"].get<long>() << ","
-            << fixed(r->best["wall_seconds"].get<double>(), 1) << "," << g17(he) << "," << g17(hs) << "," << g17(ie) << ","
+            << fixed_or_dash(r->best["wall_seconds"].get<double>(), 1) << "," << g17(he) << "," << g17(hs) << "," << g17(ie) << ","
             << g17(is) << "," << g17(r->t_chain) << "," << g17(he / r->t_chain) << "," << g17(rf ? rf->mean_t : NAN) << ","
             << g17(rf ? rf->se_t : NAN) << ","
             << g17(rf && rf->droplets ? static_cast<double>(rf->stuck) / static_cast<double>(rf->droplets) : NAN) << "\n";
     }
-    md << "| cell | grains | T_chain | random media T | held-out T, eps " << fixed(eps, 3) << " (median over seeds) | stuck | "
+    md << "| cell | grains | T_chain | random media T | held-out T, eps " << fixed_or_dash(eps, 3) << " (median over seeds) | stuck | "
        << "across the inlet | stuck | T / T_chain | seeds |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [index, rs] : by_cell) {
         const AtlasCell& cell = c.cells[index];
@@ -458,10 +462,10 @@ AtlasOutputs atlas_outputs(const AtlasConfig& c, const std::vector<AtlasRun>& ru
         }
         const CellReference* rf = ref.count(index) ? ref[index] : nullptr;
         const double tc = rs.front()->t_chain;
-        md << "| " << cell.id() << " | " << rs.front()->grains << " | " << fixed(tc, 3) << " | "
-           << (rf ? fixed(rf->mean_t, 3) : "-") << " | " << fixed(median(he), 3) << " | "
-           << fixed(100.0 * median(hs), 0) << "% | " << fixed(median(ie), 3) << " | " << fixed(100.0 * median(is), 0)
-           << "% | " << fixed(median(he) / tc, 2) << " | " << rs.size() << " |\n";
+        md << "| " << cell.id() << " | " << rs.front()->grains << " | " << fixed_or_dash(tc, 3) << " | "
+           << (rf ? fixed_or_dash(rf->mean_t, 3) : "-") << " | " << fixed_or_dash(median(he), 3) << " | "
+           << fixed_or_dash(100.0 * median(hs), 0) << "% | " << fixed_or_dash(median(ie), 3) << " | " << fixed_or_dash(100.0 * median(is), 0)
+           << "% | " << fixed_or_dash(median(he) / tc, 2) << " | " << rs.size() << " |\n";
         json seeds = json::array();
         for (const AtlasRun* r : rs) seeds.push_back(r->seed);
         cells.push_back({{"cell", cell.id()},
@@ -472,17 +476,18 @@ AtlasOutputs atlas_outputs(const AtlasConfig& c, const std::vector<AtlasRun>& ru
                          {"grains", rs.front()->grains},
                          {"t_chain", tc},
                          {"seeds", seeds},
-                         {"heldout_median", num(median(he))},
-                         {"heldout_stuck_median", num(median(hs))},
-                         {"inlet_median", num(median(ie))},
-                         {"inlet_stuck_median", num(median(is))},
-                         {"random_mean_t", num(rf ? rf->mean_t : NAN)},
-                         {"random_se_t", num(rf ? rf->se_t : NAN)}});
+                         {"heldout_median", finite_or_null(median(he))},
+                         {"heldout_stuck_median", finite_or_null(median(hs))},
+                         {"inlet_median", finite_or_null(median(ie))},
+                         {"inlet_stuck_median", finite_or_null(median(is))},
+                         {"random_mean_t", finite_or_null(rf ? rf->mean_t : NAN)},
+                         {"random_se_t", finite_or_null(rf ? rf->se_t : NAN)}});
     }
     AtlasOutputs out;
     out.csv = csv.str();
     out.markdown = md.str();
-    out.summary = {{"schema", "droptort.atlas-summary/1"}, {"epsilon", num(eps)}, {"cells", cells}};
+    out.summary = {
+        {"schema", "droptort.atlas-summary/1"}, {"epsilon", finite_or_null(eps)}, {"cells", cells}};
     return out;
 }
 

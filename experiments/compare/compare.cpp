@@ -21,13 +21,6 @@ namespace {
 
 using nlohmann::json;
 
-json num(double v) {
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
-double num_of(const json& j) {
-    return j.is_null() ? NAN : j.get<double>();
-}
-
 // Doubles in CSV: the shortest text is not needed, exactness is (%.17g reads back).
 std::string g17(double v) {
     char b[40];
@@ -42,9 +35,14 @@ std::string csv_quoted(const std::string& s) {
 }
 
 json describe_json(const stats::Describe& d) {
-    return {
-        {"n", d.n},        {"mean", num(d.mean)}, {"se", num(d.se)},   {"median", num(d.median)},
-        {"q1", num(d.q1)}, {"q3", num(d.q3)},     {"min", num(d.min)}, {"max", num(d.max)}};
+    return {{"n", d.n},
+            {"mean", finite_or_null(d.mean)},
+            {"se", finite_or_null(d.se)},
+            {"median", finite_or_null(d.median)},
+            {"q1", finite_or_null(d.q1)},
+            {"q3", finite_or_null(d.q3)},
+            {"min", finite_or_null(d.min)},
+            {"max", finite_or_null(d.max)}};
 }
 
 std::string fixed(double v, int digits = 4) {
@@ -184,7 +182,8 @@ RunResult run_compare_one(const CompareConfig& c, const std::vector<Medium>& ins
 json run_to_json(const CompareConfig& c, const RunKey& k, const RunResult& r) {
     json trace = json::array();
     for (const TracePoint& p : r.trace)
-        trace.push_back({p.evaluation, p.wall, num(p.value), num(p.best), p.feasible, p.status});
+        trace.push_back({p.evaluation, p.wall, finite_or_null(p.value), finite_or_null(p.best),
+                         p.feasible, p.status});
     return {{"run", r.run},
             {"objective", c.objectives[static_cast<std::size_t>(k.objective)].label},
             {"optimizer", c.optimizers[static_cast<std::size_t>(k.optimizer)].label},
@@ -193,12 +192,12 @@ json run_to_json(const CompareConfig& c, const RunKey& k, const RunResult& r) {
             {"search_seed", search_seed(c, k)},
             {"evaluations", r.evaluations},
             {"stop_reason", r.stop_reason},
-            {"start_value", num(r.start_value)},
-            {"best_value", num(r.best_value)},
+            {"start_value", finite_or_null(r.start_value)},
+            {"best_value", finite_or_null(r.best_value)},
             {"best_evaluation", r.best_evaluation},
-            {"best_tortuosity", num(r.best_tortuosity)},
-            {"best_porosity", num(r.best_porosity)},
-            {"best_stuck_fraction", num(r.best_stuck_fraction)},
+            {"best_tortuosity", finite_or_null(r.best_tortuosity)},
+            {"best_porosity", finite_or_null(r.best_porosity)},
+            {"best_stuck_fraction", finite_or_null(r.best_stuck_fraction)},
             {"headline", r.headline},
             {"held_out", robustness_to_json(r.held_out)},
             {"wall_seconds", r.wall_seconds},
@@ -222,7 +221,7 @@ RunResult run_from_json_unchecked(const json& j, const std::string& where) {
     o.get("search_seed", seed);
     o.get("evaluations", r.evaluations);
     o.get("stop_reason", r.stop_reason);
-    auto d = [&](const char* key) { return num_of(o.need(key)); };
+    auto d = [&](const char* key) { return number_or_nan(o.need(key)); };
     r.start_value = d("start_value");
     r.best_value = d("best_value");
     o.get("best_evaluation", r.best_evaluation);
@@ -236,8 +235,9 @@ RunResult run_from_json_unchecked(const json& j, const std::string& where) {
     const json& trace = o.need("trace");
     if (!trace.is_array()) throw InputError(o.path_of("trace"), "must be an array");
     for (const json& p : trace)
-        r.trace.push_back({p.at(0).get<long>(), p.at(1).get<double>(), num_of(p.at(2)),
-                           num_of(p.at(3)), p.at(4).get<bool>(), p.at(5).get<std::string>()});
+        r.trace.push_back({p.at(0).get<long>(), p.at(1).get<double>(), number_or_nan(p.at(2)),
+                           number_or_nan(p.at(3)), p.at(4).get<bool>(),
+                           p.at(5).get<std::string>()});
     o.finish();
     return r;
 }
@@ -431,7 +431,7 @@ CompareOutputs compare_outputs(const CompareConfig& c, const std::vector<RunResu
                      {"successes", succ},
                      {"runs", hits.size()},
                      {"success_rate", hits.empty() ? 0.0 : static_cast<double>(succ) / hits.size()},
-                     {"ert", num(e)}});
+                     {"ert", finite_or_null(e)}});
                 ert_cells += " | " + fixed(e, 0) + " (" + std::to_string(succ) + "/" +
                              std::to_string(hits.size()) + ")";
             }

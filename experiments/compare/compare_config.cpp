@@ -15,10 +15,6 @@ namespace droptort {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& range) {
-    if (!ok) throw InputError(field, "must be " + range);
-}
-
 // Labels name CSV fields and picture files: keep them plain.
 void check_label(const std::string& s, const std::string& field) {
     const bool ok = !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char ch) {

@@ -14,27 +14,26 @@
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "core/json_object.hpp"
 #include "core/media_generators.hpp"
 #include "core/simulation.hpp"
 #include "experiments/cli/commands.hpp"
-#include "experiments/output/file_io.hpp"
+#include "experiments/cli/ctrl_c.hpp"
 #include "experiments/cli/progress_line.hpp"
-#include "experiments/sweep/fits.hpp"
+#include "experiments/mpi/mpi_session.hpp"
+#include "experiments/mpi/work_farm.hpp"
+#include "experiments/output/file_io.hpp"
 #include "experiments/output/render.hpp"
+#include "experiments/sweep/fits.hpp"
 #include "experiments/sweep/sweep.hpp"
 #include "experiments/sweep/sweep_config.hpp"
 #include "experiments/sweep/variant_summary.hpp"
-#include "experiments/cli/ctrl_c.hpp"
-#include "experiments/mpi/mpi_session.hpp"
-#include "experiments/mpi/work_farm.hpp"
 
 namespace droptort {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string droplets_csv(const SweepConfig& c, const std::vector<MediumOutcome>& outs, double s0) {
     std::ostringstream s;
@@ -106,11 +105,18 @@ nlohmann::json fig5(const SweepConfig& c, const fs::path& out, const Equilibrium
         }
     }
     write_file(out / "fig5" / "area.csv", s.str());
-    return {{"porosity", m.porosity}, {"gap", c.fig5.gap}, {"grains", m.grains.size()}, {"x0", x0},
-            {"status", to_string(r.status)}, {"tortuosity", num(r.tortuosity)},
-            {"enters_medium_at", num(t_in)}, {"leaves_medium_at", num(t_out)},
-            {"area_ratio_min", r.area_min / eq.area}, {"area_ratio_max", r.area_max / eq.area},
-            {"bond_min_in_medium", num(bo_min)}, {"bond_max_in_medium", num(bo_max)}};
+    return {{"porosity", m.porosity},
+            {"gap", c.fig5.gap},
+            {"grains", m.grains.size()},
+            {"x0", x0},
+            {"status", to_string(r.status)},
+            {"tortuosity", finite_or_null(r.tortuosity)},
+            {"enters_medium_at", finite_or_null(t_in)},
+            {"leaves_medium_at", finite_or_null(t_out)},
+            {"area_ratio_min", r.area_min / eq.area},
+            {"area_ratio_max", r.area_max / eq.area},
+            {"bond_min_in_medium", finite_or_null(bo_min)},
+            {"bond_max_in_medium", finite_or_null(bo_max)}};
 }
 
 // Paired differences of T against the reference (default dt, every-step sampling) on the
@@ -171,9 +177,13 @@ nlohmann::json sensitivity(const SweepConfig& c, const fs::path& out) {
         }
         const double mean = n ? sum / n : NAN;
         const double se = n > 1 ? std::sqrt((sum2 - n * mean * mean) / (n - 1) / n) : NAN;
-        rows.push_back({{"variant", v.name}, {"pairs", n}, {"mean_t", num(n ? tv / n : NAN)},
-                        {"mean_difference", num(mean)}, {"se_difference", num(se)},
-                        {"not_exited_fraction", static_cast<double>(stuck) / (media.size() * sc.droplets)}});
+        rows.push_back(
+            {{"variant", v.name},
+             {"pairs", n},
+             {"mean_t", finite_or_null(n ? tv / n : NAN)},
+             {"mean_difference", finite_or_null(mean)},
+             {"se_difference", finite_or_null(se)},
+             {"not_exited_fraction", static_cast<double>(stuck) / (media.size() * sc.droplets)}});
     }
     write_file(out / "sensitivity" / "paired.csv", csv.str());
     return {{"porosity", sc.porosity}, {"media", sc.media}, {"droplets", sc.droplets},
@@ -312,11 +322,18 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<double> phi, tt;
         nlohmann::json per = nlohmann::json::array();
         for (const PorosityRow& r : rows) {
-            per.push_back({{"target_porosity", r.target}, {"porosity", r.porosity}, {"media", r.media},
-                           {"media_with_exits", r.media_with_exits}, {"droplets", r.droplets}, {"exited", r.exited},
-                           {"stuck", r.stuck}, {"failed", r.failed},
-                           {"stuck_fraction", r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0},
-                           {"mean_tortuosity", num(r.mean_t)}, {"se_tortuosity", num(r.se_t)}});
+            per.push_back(
+                {{"target_porosity", r.target},
+                 {"porosity", r.porosity},
+                 {"media", r.media},
+                 {"media_with_exits", r.media_with_exits},
+                 {"droplets", r.droplets},
+                 {"exited", r.exited},
+                 {"stuck", r.stuck},
+                 {"failed", r.failed},
+                 {"stuck_fraction", r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0},
+                 {"mean_tortuosity", finite_or_null(r.mean_t)},
+                 {"se_tortuosity", finite_or_null(r.se_t)}});
             if (std::isfinite(r.mean_t)) {
                 phi.push_back(r.porosity);
                 tt.push_back(r.mean_t);
@@ -352,14 +369,34 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
             {"config", sweep_config_to_json(c)},
             {"per_porosity", per},
             {"fits",
-             {{"power_law", {{"model", "T = a - c phi^b"}, {"a", pw.a}, {"b", pw.b}, {"c", pw.c},
-                             {"se_a", num(pw.se_a)}, {"se_b", num(pw.se_b)}, {"se_c", num(pw.se_c)},
-                             {"rss", pw.rss}, {"aic", pw.aic}, {"residuals", pw.residuals}, {"converged", pw.converged},
-                             {"paper", {{"a", 1.58}, {"b", 3.87}, {"c", 0.58}}}}},
-              {"log_law", {{"model", "T = 1 - p ln phi"}, {"p", lg.p}, {"se_p", num(lg.se_p)}, {"rss", lg.rss},
-                           {"aic", lg.aic}, {"residuals", lg.residuals}, {"hydrodynamic_p", 0.77}}}}},
-            {"bond", {{"rho", rho}, {"g", g}, {"L", c.params.R0}, {"sigma_equilibrium", eq.tension},
-                      {"equilibrium", rho_g_l2 / eq.tension}, {"paper_equilibrium", 488}}},
+             {{"power_law",
+               {{"model", "T = a - c phi^b"},
+                {"a", pw.a},
+                {"b", pw.b},
+                {"c", pw.c},
+                {"se_a", finite_or_null(pw.se_a)},
+                {"se_b", finite_or_null(pw.se_b)},
+                {"se_c", finite_or_null(pw.se_c)},
+                {"rss", pw.rss},
+                {"aic", pw.aic},
+                {"residuals", pw.residuals},
+                {"converged", pw.converged},
+                {"paper", {{"a", 1.58}, {"b", 3.87}, {"c", 0.58}}}}},
+              {"log_law",
+               {{"model", "T = 1 - p ln phi"},
+                {"p", lg.p},
+                {"se_p", finite_or_null(lg.se_p)},
+                {"rss", lg.rss},
+                {"aic", lg.aic},
+                {"residuals", lg.residuals},
+                {"hydrodynamic_p", 0.77}}}}},
+            {"bond",
+             {{"rho", rho},
+              {"g", g},
+              {"L", c.params.R0},
+              {"sigma_equilibrium", eq.tension},
+              {"equilibrium", rho_g_l2 / eq.tension},
+              {"paper_equilibrium", 488}}},
             {"equilibrium_area_S0", eq.area},
             {"sweep_seconds_this_run", sweep_seconds},
         };

@@ -14,10 +14,6 @@ namespace droptort {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& range) {
-    if (!ok) throw InputError(field, "must be " + range);
-}
-
 bool porosity_ok(double p) { return p > 0.0 && p < 1.0; }
 
 // A medium the sweep will generate must be one generate_medium accepts (e.g. not more grains

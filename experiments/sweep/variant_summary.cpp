@@ -14,10 +14,6 @@ namespace droptort {
 
 namespace {
 
-nlohmann::json num(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 // CSV cells: the shortest text that reads back exactly (0.9, not 0.90000000000000002); nan
 // where a value is undefined.
 struct Cell {
@@ -139,9 +135,9 @@ nlohmann::json fit_json(const PowerLawFit& f) {
     return {{"a", f.a},
             {"b", f.b},
             {"c", f.c},
-            {"se_a", num(f.se_a)},
-            {"se_b", num(f.se_b)},
-            {"se_c", num(f.se_c)},
+            {"se_a", finite_or_null(f.se_a)},
+            {"se_b", finite_or_null(f.se_b)},
+            {"se_c", finite_or_null(f.se_c)},
             {"rss", f.rss},
             {"converged", f.converged}};
 }
@@ -236,19 +232,19 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
                            {"exited", r.exited},
                            {"stuck", r.stuck},
                            {"failed", r.failed},
-                           {"stuck_fraction", num(stuck_fraction)},
-                           {"mean_tortuosity", num(r.mean_t)},
-                           {"se_tortuosity", num(r.se_t)},
+                           {"stuck_fraction", finite_or_null(stuck_fraction)},
+                           {"mean_tortuosity", finite_or_null(r.mean_t)},
+                           {"se_tortuosity", finite_or_null(r.se_t)},
                            {"paired_media", d.pairs},
-                           {"difference", num(d.mean)},
-                           {"se_difference", num(d.se)},
+                           {"difference", finite_or_null(d.mean)},
+                           {"se_difference", finite_or_null(d.se)},
                            {"both_exited_pairs", b.pairs},
                            {"both_exited_media", b.diff.pairs},
-                           {"difference_both_exited", num(b.diff.mean)},
-                           {"se_difference_both_exited", num(b.diff.se)},
+                           {"difference_both_exited", finite_or_null(b.diff.mean)},
+                           {"se_difference_both_exited", finite_or_null(b.diff.se)},
                            {"exited_only_in_reference", b.only_reference},
                            {"exited_only_in_variant", b.only_variant},
-                           {"mean_steps", num(mean_steps)}});
+                           {"mean_steps", finite_or_null(mean_steps)}});
             table << c.name_of(v) << ',' << Cell{r.target} << ',' << Cell{r.porosity} << ','
                   << r.media << ',' << r.media_with_exits << ',' << r.droplets << ',' << r.exited
                   << ',' << r.stuck << ',' << r.failed << ',' << Cell{stuck_fraction} << ','
@@ -277,9 +273,12 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
                 dc.push_back(fb.c - ref_boot[k].c);
             }
             vj["power_law"] = fit_json(f);
-            vj["power_law_difference"] = {{"a", f.a - ref_fit.a},     {"b", f.b - ref_fit.b},
-                                          {"c", f.c - ref_fit.c},     {"se_a", num(sd_over(da))},
-                                          {"se_b", num(sd_over(db))}, {"se_c", num(sd_over(dc))},
+            vj["power_law_difference"] = {{"a", f.a - ref_fit.a},
+                                          {"b", f.b - ref_fit.b},
+                                          {"c", f.c - ref_fit.c},
+                                          {"se_a", finite_or_null(sd_over(da))},
+                                          {"se_b", finite_or_null(sd_over(db))},
+                                          {"se_c", finite_or_null(sd_over(dc))},
                                           {"replicates", da.size()}};
         }
         list.push_back(vj);
@@ -318,15 +317,15 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
             for (std::size_t l = 0; l < h.size(); ++l) {
                 const double ml = r.level_mean[l] - r.estimate.limit,
                              ma = r.level_mean[l] - r.estimate.limit_assumed;
-                levels.push_back(
-                    {{"variant", c.name_of(vs[l])},
-                     {"dt", h[l]},
-                     {"mean_t", num(r.level_mean[l])},
-                     {"se_t", num(r.level_se[l])},
-                     {"t_minus_limit", num(ml)},
-                     {"se_t_minus_limit", num(r.se_minus_limit[l])},
-                     {"t_minus_limit_first_order", num(ma)},
-                     {"se_t_minus_limit_first_order", num(r.se_minus_limit_assumed[l])}});
+                levels.push_back({{"variant", c.name_of(vs[l])},
+                                  {"dt", h[l]},
+                                  {"mean_t", finite_or_null(r.level_mean[l])},
+                                  {"se_t", finite_or_null(r.level_se[l])},
+                                  {"t_minus_limit", finite_or_null(ml)},
+                                  {"se_t_minus_limit", finite_or_null(r.se_minus_limit[l])},
+                                  {"t_minus_limit_first_order", finite_or_null(ma)},
+                                  {"se_t_minus_limit_first_order",
+                                   finite_or_null(r.se_minus_limit_assumed[l])}});
                 rc << Cell{c.porosities[static_cast<std::size_t>(i)]} << ',' << c.name_of(vs[l])
                    << ',' << Cell{h[l]} << ',' << r.media << ',' << Cell{r.level_mean[l]} << ','
                    << Cell{r.level_se[l]} << ',' << Cell{ml} << ',' << Cell{r.se_minus_limit[l]}
@@ -340,12 +339,12 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
                             {"porosity", phi[static_cast<std::size_t>(i)]},
                             {"media", r.media},
                             {"ratio", r.estimate.ratio},
-                            {"order", num(r.estimate.order)},
-                            {"se_order", num(r.se_order)},
-                            {"limit", num(r.estimate.limit)},
-                            {"se_limit", num(r.se_limit)},
-                            {"limit_first_order", num(r.estimate.limit_assumed)},
-                            {"se_limit_first_order", num(r.se_limit_assumed)},
+                            {"order", finite_or_null(r.estimate.order)},
+                            {"se_order", finite_or_null(r.se_order)},
+                            {"limit", finite_or_null(r.estimate.limit)},
+                            {"se_limit", finite_or_null(r.se_limit)},
+                            {"limit_first_order", finite_or_null(r.estimate.limit_assumed)},
+                            {"se_limit_first_order", finite_or_null(r.se_limit_assumed)},
                             {"undefined_order_fraction", r.undefined_order_fraction},
                             {"levels", levels}});
         }
