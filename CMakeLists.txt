@@ -77,6 +77,12 @@ endif()
 # Precompiled headers for a target's files: nlohmann-json and the standard headers every file
 # includes, plus 'extra' (gtest, CLI11): they are parsed once per target instead of once per file,
 # which is most of the build's time in the libraries and tests. A result's bits do not depend on it.
+# The presets also build in unity batches (CMAKE_UNITY_BUILD: up to 8 of a target's files
+# compiled as one translation unit), which parses and instantiates the templates they share once
+# per batch; the kernel's files and version.cpp, which carry their own flags, stay alone. So the
+# helpers in a file's anonymous namespace must not share a name with another file's of the same
+# target (a shared helper belongs in a header). Results do not depend on it: inlining across
+# files cannot change a bit under -ffp-contract=off.
 option(DROPTORT_PCH "Precompile the common headers of each target" ON)
 function(droptort_precompile target)
   if(DROPTORT_PCH)
