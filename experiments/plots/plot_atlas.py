@@ -17,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from published import save_figure  # noqa: E402
 
 
 def rows_of(folder):
@@ -83,8 +84,7 @@ def plot(folder, cells):
     fig.suptitle("Maximum droplet tortuosity found per cell (solid), T_chain (dotted), random media (dashed)")
     fig.tight_layout(rect=(0, 0.16, 1, 0.96))
     out = os.path.join(folder, "atlas.png")
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save_figure(fig, out, bbox_inches=None)
     return out
 
 
@@ -111,8 +111,7 @@ def grid(folder, cells):
             fig.suptitle(f"best layouts, {tag}: held-out T / T_chain (seed {min(min(c['seeds']) for c in cs)})")
             fig.tight_layout()
             out = os.path.join(folder, f"atlas_grid_{tag}.png")
-            fig.savefig(out, dpi=110)
-            plt.close(fig)
+            save_figure(fig, out, dpi=110, bbox_inches=None)
             outs.append(out)
     return outs
 

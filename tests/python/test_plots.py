@@ -245,3 +245,48 @@ def test_plot_convergence_rebuilds_the_committed_tables_from_the_sweep_summaries
     for png in ("dt.png", "variants.png", "fig4.png"):
         assert is_png(out / png), png
     assert leftovers(tmp_path) == []
+
+
+# A grid small enough for the test suite: one porosity and radius, both boundaries, one cell with
+# three seeds and one with a minimum gap; cheap searches (as tests/test_atlas.cpp's).
+SMALL_ATLAS = {
+    "porosities": [0.85], "radii": [0.08], "boundaries": ["periodic", "walls"],
+    "cells": [{"porosity": 0.85, "radius": 0.08, "boundary": "periodic", "seeds": [1, 2, 3]},
+              {"porosity": 0.85, "radius": 0.05, "gap": 0.13}],
+    "budget": {"evaluations": 10},
+    "search": {"objective": {"starts": 2, "inlet_starts": 2},
+               "optimizer_settings": {"samples": 6, "elites": 1, "refine": 4, "batch": 2}},
+    "held_out": {"starts": 3}, "reference": {"media": 2, "droplets": 3}}
+
+
+def test_plot_atlas_draws_the_figure_and_one_picture_grid_per_boundary_and_gap(cli, tmp_path):
+    (tmp_path / "atlas.json").write_text(json.dumps(SMALL_ATLAS))
+    cli("atlas", "--quiet", "--config", "atlas.json", "--out", "a")
+    folder = tmp_path / "a"
+    r = run("plot_atlas.py", folder)
+    assert r.returncode == 0, r.stderr
+    drawn = sorted(f for f in os.listdir(folder) if f.endswith(".png"))
+    assert drawn == ["atlas.png", "atlas_grid_periodic-gap0.13.png", "atlas_grid_periodic.png",
+                     "atlas_grid_walls.png"]
+    assert all(is_png(folder / f) for f in drawn)
+    assert leftovers(folder) == []
+    # Each cell once, its held-out T the median over its seeds' rows of atlas.csv.
+    import csv
+    import plot_atlas
+    with open(folder / "atlas.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    cells = {c["cell"]: c for c in plot_atlas.cells_of(rows)}
+    assert sorted(cells) == ["phi0.85-r0.050-periodic-gap0.13", "phi0.85-r0.080-periodic", "phi0.85-r0.080-walls"]
+    three = sorted(float(x["heldout_mean"]) for x in rows if x["cell"] == "phi0.85-r0.080-periodic")
+    assert len(three) == 3 and cells["phi0.85-r0.080-periodic"]["seeds"] == [1, 2, 3]
+    assert cells["phi0.85-r0.080-periodic"]["heldout"] == three[1]
+    assert cells["phi0.85-r0.050-periodic-gap0.13"]["gap"] == pytest.approx(0.13)
+
+
+def test_plot_atlas_names_what_is_missing(tmp_path):
+    r = run("plot_atlas.py", tmp_path)
+    assert r.returncode != 0 and "atlas.csv is missing" in r.stderr
+    (tmp_path / "atlas.csv").write_text("cell,porosity,radius\nx,0.5,0.02\n")
+    r = run("plot_atlas.py", tmp_path)
+    assert r.returncode != 0 and "lacks the columns" in r.stderr and "heldout_mean" in r.stderr
+    assert sorted(os.listdir(tmp_path)) == ["atlas.csv"]  # nothing drawn
