@@ -12,7 +12,7 @@ struct Evaluation {
     double value = 0.0;        ///< the objective's value (robust: mean T, stuck starts counted by policy)
     double fitness = 0.0;      ///< what optimizers maximise: value, or a penalised value if infeasible
     bool feasible = false;     ///< only feasible evaluations can become the best so far
-    std::string status;        ///< "ok" | "stuck" | "porosity" | "gap" | "failed"
+    std::string status;        ///< "ok" | "stuck" | "porosity" | "gap" | "failed" | "raced"
     double tortuosity = 0.0;   ///< mean T of the droplets that exited (single: T of the one droplet)
     double porosity = 0.0;     ///< measured porosity of the layout
     double violation = 0.0;    ///< porosity constraint violation, >= 0
@@ -26,7 +26,8 @@ struct Evaluation {
     /// stuck_fraction, failed, steps and touched_grains then cover only the starts that ended
     /// by the decision's step; the others count as contributing nothing, each with the
     /// decision's step in steps); "skipped" not simulated at all (its porosity decided it:
-    /// status "porosity", value, tortuosity, stuck_fraction, failed and steps 0).
+    /// status "porosity", value, tortuosity, stuck_fraction, failed and steps 0); "raced"
+    /// decided on a first round of its starts (EvaluationShortcuts::race_starts).
     std::string shortcut;
 };
 

@@ -34,6 +34,16 @@ struct EvaluationShortcuts {
     /// \> 0: record each simulated candidate's compact paths, a point every this many steps:
     /// probe_paths' result for it, bit for bit, without simulating it again.
     int path_every = 0;
+    /// Racing over the starts, a statistical saving rather than an exact one (it can reject a
+    /// candidate that all its starts would have kept, so it is an optimizer's setting, off by
+    /// default). \> 0, under "reject": a first round of this many of the starts, spread over them
+    /// (start floor(j n / race_starts) of n, j = 0, 1, ...), runs for every candidate; one whose
+    /// first round gives a value below race_below is decided on it: status and shortcut
+    /// "raced", infeasible, fitness 0, value, tortuosity, stuck_fraction and steps those of the
+    /// first round. The others run their other starts and get a full run's Evaluation, bit for
+    /// bit. A candidate's Evaluation depends on it, race_starts and race_below alone.
+    int race_starts = 0;
+    double race_below = 0.0;
 };
 
 /// The interface of what a search maximises: a layout in, an Evaluation out.

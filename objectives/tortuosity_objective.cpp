@@ -260,31 +260,95 @@ std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std:
             }
         }
     }
-    std::vector<DropletGroup> groups;
-    std::vector<std::size_t> which;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!simulate[i]) continue;
-        groups.push_back({&media[i], starts_, stop});
-        which.push_back(i);
-    }
     SimOptions o;
     const bool record = paths && sc.path_every > 0;
     if (record) o.path_every = sc.path_every;
-    std::vector<DropletGroupResult> res = simulate_droplet_groups(groups, params_, o);
     if (paths) paths->assign(n, {});
-    for (std::size_t j = 0; j < which.size(); ++j) {
-        const std::size_t i = which[j];
-        DropletGroupResult& g = res[j];
-        // Stopped only if some droplet did not end by the decision; otherwise it is complete.
-        const bool complete = std::find(g.ended.begin(), g.ended.end(), 0) == g.ended.end();
-        if (complete) {
-            out[i] = score(media[i], g.drops);
-            if (record)
-                for (DropletResult& d : g.drops) (*paths)[i].push_back(std::move(d.path));
-        } else {
-            out[i] = tally(media[i], g.drops, &g.ended, g.decided_at);
-            out[i].shortcut = "stopped";
+    // Racing (EvaluationShortcuts::race_starts): a first round of starts spread over them for
+    // every candidate, then the other starts for the candidates whose first round keeps them.
+    const std::size_t n_starts = starts_.size();
+    const bool race = reject && sc.race_starts > 0 && static_cast<std::size_t>(sc.race_starts) < n_starts;
+    std::vector<std::size_t> round_of[2];  // start indices of each round, ascending
+    if (race) {
+        std::vector<std::uint8_t> first(n_starts, 0);
+        for (std::size_t j = 0; j < static_cast<std::size_t>(sc.race_starts); ++j)
+            first[j * n_starts / static_cast<std::size_t>(sc.race_starts)] = 1;
+        for (std::size_t k = 0; k < n_starts; ++k) round_of[first[k] ? 0 : 1].push_back(k);
+    } else {
+        for (std::size_t k = 0; k < n_starts; ++k) round_of[0].push_back(k);
+    }
+    std::vector<double> round_x0s[2];
+    for (int r = 0; r < 2; ++r)
+        for (std::size_t k : round_of[r]) round_x0s[r].push_back(starts_[k]);
+    // Per simulated candidate: every start's result in start order, which have ended, the
+    // round-1 stuck count; a candidate leaves the rounds once decided.
+    struct Run {
+        std::size_t i;
+        std::vector<DropletResult> drops;
+        std::vector<std::uint8_t> ended;
+        int stuck = 0;
+    };
+    std::vector<Run> runs;
+    for (std::size_t i = 0; i < n; ++i)
+        if (simulate[i]) runs.push_back({i, std::vector<DropletResult>(n_starts), std::vector<std::uint8_t>(n_starts, 0)});
+    // A candidate decided by its stop rule: tally over the starts that ended (a start of a
+    // later round never ran, so it adds no steps).
+    const auto stopped = [&](Run& c, long decided_at, std::size_t never_ran) {
+        Evaluation e = tally(media[c.i], c.drops, &c.ended, decided_at);
+        e.steps -= static_cast<long>(never_ran) * std::max(0L, decided_at);
+        e.shortcut = "stopped";
+        out[c.i] = std::move(e);
+    };
+    for (int r = 0; r < 2 && !runs.empty(); ++r) {
+        if (round_of[r].empty()) break;
+        std::vector<DropletGroup> groups;
+        std::vector<Run*> live;
+        for (Run& c : runs) {
+            DropletGroupStop st = stop;
+            if (st.stuck > 0) st.stuck -= c.stuck;  // the threshold over every start
+            if (stop.stuck > 0 && st.stuck <= 0) {  // decided by the first round's stuck starts
+                stopped(c, 0, round_of[1].size());
+                continue;
+            }
+            groups.push_back({&media[c.i], round_x0s[r], st});
+            live.push_back(&c);
         }
+        if (groups.empty()) break;
+        std::vector<DropletGroupResult> res = simulate_droplet_groups(groups, params_, o);
+        std::vector<Run> next;
+        for (std::size_t j = 0; j < live.size(); ++j) {
+            Run& c = *live[j];
+            DropletGroupResult& g = res[j];
+            for (std::size_t q = 0; q < round_of[r].size(); ++q) {
+                const std::size_t k = round_of[r][q];
+                c.drops[k] = std::move(g.drops[q]);
+                c.ended[k] = g.ended[q];
+                if (r == 0 && g.ended[q] && c.drops[k].status == Status::stuck) ++c.stuck;
+            }
+            // Stopped only if some droplet did not end by the decision; otherwise it is complete.
+            if (std::find(g.ended.begin(), g.ended.end(), 0) != g.ended.end()) {
+                stopped(c, g.decided_at, r == 0 ? round_of[1].size() : 0);
+                continue;
+            }
+            if (r == 0 && race) {
+                std::vector<DropletResult> first;
+                for (std::size_t k : round_of[0]) first.push_back(c.drops[k]);
+                Evaluation e = score(media[c.i], first);
+                if (!(e.value >= sc.race_below)) {
+                    e.status = e.shortcut = "raced";
+                    e.feasible = false;
+                    e.fitness = 0.0;
+                    out[c.i] = std::move(e);
+                    continue;
+                }
+                next.push_back(std::move(c));
+                continue;
+            }
+            out[c.i] = score(media[c.i], c.drops);
+            if (record)
+                for (DropletResult& d : c.drops) (*paths)[c.i].push_back(std::move(d.path));
+        }
+        runs = std::move(next);
     }
     return out;
 }

@@ -168,6 +168,11 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
     // The shortcuts the optimizer declared, less the savings switched off (they ride on the
     // pooled path).
     EvaluationShortcuts sc = savings_.pooled ? shortcuts_ : EvaluationShortcuts{};
+    // Racing is a decision of the optimizer's, not a saving: it holds whatever the savings, and
+    // runs on the pooled path.
+    sc.race_starts = shortcuts_.race_starts;
+    sc.race_below = shortcuts_.race_below;
+    const bool pooled = savings_.pooled || sc.race_starts > 0;
     if (!savings_.stop_decided) sc.stop_at_failure = sc.stop_at_stuck = false;
     if (!savings_.skip_decided) sc.skip_below_band = sc.skip_above_band = false;
     if (!savings_.recorded_paths) sc.path_every = 0;
@@ -185,7 +190,7 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo, remote);
         if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
         for (std::size_t j = 0; j < at.size(); ++j) fresh[at[j]] = std::move(done[j]);
-    } else if (savings_.pooled) {
+    } else if (pooled) {
         std::vector<std::vector<std::vector<PathPoint>>> paths;
         std::vector<Evaluation> done =
             todo.empty() ? std::vector<Evaluation>{} : objective_.evaluate_batch(todo, sc, sc.path_every > 0 ? &paths : nullptr);

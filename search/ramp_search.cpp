@@ -34,6 +34,13 @@ const SettingsTable<RampSearchSettings>& ramp_search_table() {
         t.boolean("interleave", &S::interleave,
                   "phases 1 and 2 in elites rounds (a share of the samples, then the best one not refined yet is "
                   "refined); false: every sample first, then the elites best refined");
+        t.integer("race", &S::race, 0, 10000,
+                  "phase 2, racing over the starts (a statistical saving, off at 0): a refinement candidate runs this "
+                  "many of the objective's starts first, and the rest only if their value is at least (1 - "
+                  "race_margin) x the refined layout's");
+        t.real("race_margin", &S::race_margin, closed_open(0.0, 1.0),
+               "phase 2, racing: how far below the refined layout's value a first round may fall and still run "
+               "every start");
         // Phase 3 is the path-guided search with these settings; its batch is phases 1 and 2's too.
         t.include(path_guided_table(), &S::polish);
         return t;
@@ -220,6 +227,15 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 std::vector<std::vector<double>> xs;
                 for (const Ramps& c : batch) xs.push_back(c.layout);
                 used += static_cast<long>(xs.size());
+                // Racing: candidates whose first round of starts falls well below the refined
+                // layout are rejected on it (accept-if-better would reject nearly all of them).
+                std::optional<Evaluator::Shortcuts> racing;
+                if (s_.race > 0 && cur.e.feasible) {
+                    EvaluationShortcuts r = ev.shortcuts();
+                    r.race_starts = s_.race;
+                    r.race_below = (1.0 - s_.race_margin) * cur.e.fitness;
+                    racing.emplace(ev, r);
+                }
                 const auto results = ev.evaluate(xs);
                 const int pick = best_improvement(results, cur.e);
                 if (pick >= 0) {

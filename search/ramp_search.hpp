@@ -51,6 +51,8 @@ struct RampSearchSettings {
     double switchbacks = 0.5;  // media with side walls: the share of phase 1's samples that are switchbacks
     double thick = 0.5;        // periodic media too dense for one row: the share that are thick ramps
     bool interleave = true; // phases 1 and 2 in `elites` rounds (see above); false: all samples first
+    int race = 0;              // phase 2: starts in a racing first round (0: no racing)
+    double race_margin = 0.1;  // ... a candidate whose first round is below (1 - this) x the elite's value is rejected
     PathGuidedSettings polish;  // phase 3 (its batch is phase 1's and 2's too)
 };
 

@@ -80,11 +80,15 @@ std::vector<double> layout_from_bytes(const std::string& b) {
 
 namespace {
 
-// The shortcuts a unit carries before its layout (paths are not recorded on a farm).
-constexpr std::size_t kShortcutBytes = 4;
+// The shortcuts a unit carries before its layout (paths are not recorded on a farm): four
+// flags, then the race's start count and threshold as their bytes.
+constexpr std::size_t kShortcutBytes = 4 + sizeof(int) + sizeof(double);
 std::string shortcut_bytes(const EvaluationShortcuts& s) {
-    return {static_cast<char>(s.stop_at_failure), static_cast<char>(s.stop_at_stuck),
-            static_cast<char>(s.skip_below_band), static_cast<char>(s.skip_above_band)};
+    std::string b = {static_cast<char>(s.stop_at_failure), static_cast<char>(s.stop_at_stuck),
+                     static_cast<char>(s.skip_below_band), static_cast<char>(s.skip_above_band)};
+    b.append(reinterpret_cast<const char*>(&s.race_starts), sizeof(int));
+    b.append(reinterpret_cast<const char*>(&s.race_below), sizeof(double));
+    return b;
 }
 
 Evaluation evaluate_unit(const Objective& objective, const std::string& unit) {
@@ -94,6 +98,8 @@ Evaluation evaluate_unit(const Objective& objective, const std::string& unit) {
     s.stop_at_stuck = unit[1] != 0;
     s.skip_below_band = unit[2] != 0;
     s.skip_above_band = unit[3] != 0;
+    std::memcpy(&s.race_starts, unit.data() + 4, sizeof(int));
+    std::memcpy(&s.race_below, unit.data() + 4 + sizeof(int), sizeof(double));
     const std::vector<double> x = layout_from_bytes(unit.substr(kShortcutBytes));
     const std::vector<double>* one[] = {&x};
     return objective.evaluate_batch(one, s, nullptr).front();
