@@ -290,3 +290,35 @@ def test_plot_atlas_names_what_is_missing(tmp_path):
     r = run("plot_atlas.py", tmp_path)
     assert r.returncode != 0 and "lacks the columns" in r.stderr and "heldout_mean" in r.stderr
     assert sorted(os.listdir(tmp_path)) == ["atlas.csv"]  # nothing drawn
+
+
+def test_atlas_law_recovers_the_channel_of_a_table_that_follows_it(tmp_path):
+    import csv
+    import atlas_law
+    c, rho = 0.07, atlas_law.HEX
+    header = ["cell", "porosity", "radius", "boundary", "gap", "start_porosity", "seed", "heldout_mean", "t_chain"]
+    rows = []
+    for phi in (0.5, 0.6, 0.7):  # channel bound: T_chain far above
+        room = 1.0 - (1.0 - (phi - 0.02)) / rho
+        for seed, t in ((1, room / c), (2, room / c * 0.8), (3, room / c * 1.1)):  # the median is the law's
+            rows.append([f"phi{phi}-periodic", phi, 0.02, "periodic", 0, phi, seed, t, 30.0])
+    rows.append(["phi0.9-periodic", 0.9, 0.08, "periodic", 0, 0.9, 1, 2.5, 2.5])  # grain bound: T = T_chain
+    rows.append(["phi0.7-walls", 0.7, 0.05, "walls", 0, 0.7, 1, 3.0, 4.0])
+    with open(tmp_path / "atlas.csv", "w", newline="") as f:
+        csv.writer(f).writerows([header] + rows)
+    r = run("atlas_law.py", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "channel c = 0.07 (median over 3 channel-bound periodic cells" in r.stdout
+    with open(tmp_path / "atlas_law.csv", newline="") as f:
+        law = {x["cell"]: x for x in csv.DictReader(f)}
+    assert sorted(law) == ["phi0.5-periodic", "phi0.6-periodic", "phi0.7-periodic", "phi0.7-walls", "phi0.9-periodic"]
+    for cell in ("phi0.5-periodic", "phi0.6-periodic", "phi0.7-periodic", "phi0.9-periodic"):
+        assert float(law[cell]["ratio"]) == pytest.approx(1.0, rel=1e-5), cell
+    assert law["phi0.9-periodic"]["channel_bound"] == "False"
+    assert float(law["phi0.9-periodic"]["predicted"]) == pytest.approx(2.5)
+    assert float(law["phi0.7-walls"]["ratio"]) == pytest.approx(0.75, rel=1e-5)  # T_chain 4 binds: 3 / 4
+    assert leftovers(tmp_path) == []
+    # Without the table, or without a column the law needs, one line says what is missing.
+    (tmp_path / "atlas.csv").write_text("cell,porosity\nx,0.5\n")
+    r = run("atlas_law.py", tmp_path)
+    assert r.returncode != 0 and "lacks the columns" in r.stderr and "start_porosity" in r.stderr
