@@ -193,4 +193,18 @@ std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<Mediu
     return rows;
 }
 
+nlohmann::json porosity_row_to_json(const PorosityRow& r, double stuck_fraction) {
+    return {{"target_porosity", r.target},
+            {"porosity", r.porosity},
+            {"media", r.media},
+            {"media_with_exits", r.media_with_exits},
+            {"droplets", r.droplets},
+            {"exited", r.exited},
+            {"stuck", r.stuck},
+            {"failed", r.failed},
+            {"stuck_fraction", finite_or_null(stuck_fraction)},
+            {"mean_tortuosity", finite_or_null(r.mean_t)},
+            {"se_tortuosity", finite_or_null(r.se_t)}};
+}
+
 }  // namespace droptort

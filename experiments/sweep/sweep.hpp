@@ -55,6 +55,10 @@ struct PorosityRow {
     double mean_t = 0, se_t = 0;      // over media (each medium: mean T of its exited droplets)
 };
 
+// A row's fields as the summaries write them; stuck_fraction is the caller's (a row without
+// droplets has 0 in the sweep's summary, null in the variants').
+nlohmann::json porosity_row_to_json(const PorosityRow& r, double stuck_fraction);
+
 // The rows of one variant (outcomes of other variants are skipped).
 std::vector<PorosityRow> summarise(const SweepConfig& c, const std::vector<MediumOutcome>& outcomes, int variant = 0);
 

@@ -322,18 +322,7 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<double> phi, tt;
         nlohmann::json per = nlohmann::json::array();
         for (const PorosityRow& r : rows) {
-            per.push_back(
-                {{"target_porosity", r.target},
-                 {"porosity", r.porosity},
-                 {"media", r.media},
-                 {"media_with_exits", r.media_with_exits},
-                 {"droplets", r.droplets},
-                 {"exited", r.exited},
-                 {"stuck", r.stuck},
-                 {"failed", r.failed},
-                 {"stuck_fraction", r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0},
-                 {"mean_tortuosity", finite_or_null(r.mean_t)},
-                 {"se_tortuosity", finite_or_null(r.se_t)}});
+            per.push_back(porosity_row_to_json(r, r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0));
             if (std::isfinite(r.mean_t)) {
                 phi.push_back(r.porosity);
                 tt.push_back(r.mean_t);

@@ -224,27 +224,18 @@ VariantReport summarise_variants(const SweepConfig& c, const std::vector<MediumO
                 r.droplets ? static_cast<double>(steps) / static_cast<double>(r.droplets) : NAN;
             const double stuck_fraction =
                 r.droplets ? static_cast<double>(r.stuck) / static_cast<double>(r.droplets) : NAN;
-            per.push_back({{"target_porosity", r.target},
-                           {"porosity", r.porosity},
-                           {"media", r.media},
-                           {"media_with_exits", r.media_with_exits},
-                           {"droplets", r.droplets},
-                           {"exited", r.exited},
-                           {"stuck", r.stuck},
-                           {"failed", r.failed},
-                           {"stuck_fraction", finite_or_null(stuck_fraction)},
-                           {"mean_tortuosity", finite_or_null(r.mean_t)},
-                           {"se_tortuosity", finite_or_null(r.se_t)},
-                           {"paired_media", d.pairs},
-                           {"difference", finite_or_null(d.mean)},
-                           {"se_difference", finite_or_null(d.se)},
-                           {"both_exited_pairs", b.pairs},
-                           {"both_exited_media", b.diff.pairs},
-                           {"difference_both_exited", finite_or_null(b.diff.mean)},
-                           {"se_difference_both_exited", finite_or_null(b.diff.se)},
-                           {"exited_only_in_reference", b.only_reference},
-                           {"exited_only_in_variant", b.only_variant},
-                           {"mean_steps", finite_or_null(mean_steps)}});
+            nlohmann::json row = porosity_row_to_json(r, stuck_fraction);
+            row.update({{"paired_media", d.pairs},
+                        {"difference", finite_or_null(d.mean)},
+                        {"se_difference", finite_or_null(d.se)},
+                        {"both_exited_pairs", b.pairs},
+                        {"both_exited_media", b.diff.pairs},
+                        {"difference_both_exited", finite_or_null(b.diff.mean)},
+                        {"se_difference_both_exited", finite_or_null(b.diff.se)},
+                        {"exited_only_in_reference", b.only_reference},
+                        {"exited_only_in_variant", b.only_variant},
+                        {"mean_steps", finite_or_null(mean_steps)}});
+            per.push_back(std::move(row));
             table << c.name_of(v) << ',' << Cell{r.target} << ',' << Cell{r.porosity} << ','
                   << r.media << ',' << r.media_with_exits << ',' << r.droplets << ',' << r.exited
                   << ',' << r.stuck << ',' << r.failed << ',' << Cell{stuck_fraction} << ','
