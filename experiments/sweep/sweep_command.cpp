@@ -322,7 +322,8 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         std::vector<double> phi, tt;
         nlohmann::json per = nlohmann::json::array();
         for (const PorosityRow& r : rows) {
-            per.push_back(porosity_row_to_json(r, r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0));
+            per.push_back(porosity_row_to_json(
+                r, r.droplets ? static_cast<double>(r.stuck) / r.droplets : 0.0));
             if (std::isfinite(r.mean_t)) {
                 phi.push_back(r.porosity);
                 tt.push_back(r.mean_t);
