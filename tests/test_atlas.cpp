@@ -3,7 +3,9 @@
 // grid specifications named in one line.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "cli_runner.hpp"
 #include "core/json_io.hpp"
@@ -82,10 +84,31 @@ TEST_F(AtlasCli, AKilledAtlasResumesToTheUninterruptedResult) {
     const std::string ckpt = path("killed/checkpoint.jsonl");
     const test::CliRun k = run_and_signal_when(atlas("k.json", "killed"), [&] { return lines_in(ckpt) >= 3; }, SIGKILL);
     EXPECT_EQ(k.code, 128 + SIGKILL);
-    EXPECT_FALSE(fs::exists(path("killed/atlas.csv")));
+    // The killed atlas's tables hold its finished runs, each row as the whole atlas has it: each
+    // table all the checkpoint's runs, or all but the last if the kill came between its line and
+    // that table's rewrite.
+    const auto partial = table("killed"), whole = table("whole");
+    std::size_t checkpointed = 0;
+    {
+        std::istringstream in(slurp(ckpt));
+        for (std::string line; std::getline(in, line);)
+            if (line.find("\"kind\":\"run\"") != std::string::npos) ++checkpointed;
+    }
+    const auto current = [&](std::size_t n) { return n == checkpointed || n + 1 == checkpointed; };
+    ASSERT_GE(partial.size(), 1u);
+    EXPECT_TRUE(current(partial.size() - 1)) << partial.size() - 1 << " rows, " << checkpointed << " runs";
+    for (const std::string& row : partial) EXPECT_NE(std::find(whole.begin(), whole.end(), row), whole.end()) << row;
+    const json s = json::parse(slurp(path("killed/summary.json")));
+    EXPECT_TRUE(current(s["runs_finished"].get<std::size_t>())) << s["runs_finished"];
+    EXPECT_EQ(s["runs_planned"], 3);
+    const std::string md = slurp(path("killed/atlas.md"));
+    const std::size_t of = md.find(" of 3 runs finished");
+    ASSERT_NE(of, std::string::npos) << md;
+    EXPECT_TRUE(current(std::stoul(md.substr(md.rfind('*', of) + 1)))) << md;
     const test::CliRun r = run("atlas --quiet --resume --out " + path("killed"));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(table("killed"), table("whole"));
+    EXPECT_EQ(slurp(path("killed/atlas.md")), slurp(path("whole/atlas.md")));
     EXPECT_EQ(json::parse(slurp(path("killed/cells/phi0.85-r0.080-periodic/seed-2/best.json")))["medium"],
               json::parse(slurp(path("whole/cells/phi0.85-r0.080-periodic/seed-2/best.json")))["medium"]);
     // Another config for the same folder is refused.

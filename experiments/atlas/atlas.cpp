@@ -483,11 +483,19 @@ AtlasOutputs atlas_outputs(const AtlasConfig& c, const std::vector<AtlasRun>& ru
                          {"random_mean_t", finite_or_null(rf ? rf->mean_t : NAN)},
                          {"random_se_t", finite_or_null(rf ? rf->se_t : NAN)}});
     }
+    std::size_t planned = 0;
+    for (const AtlasCell& cell : c.cells) planned += cell.seeds.size();
+    // The tables are rewritten as runs finish: say so while some are still to come.
+    if (runs.size() < planned)
+        md << "\n*" << runs.size() << " of " << planned << " runs finished: the atlas is running or was interrupted.*\n";
     AtlasOutputs out;
     out.csv = csv.str();
     out.markdown = md.str();
-    out.summary = {
-        {"schema", "droptort.atlas-summary/1"}, {"epsilon", finite_or_null(eps)}, {"cells", cells}};
+    out.summary = {{"schema", "droptort.atlas-summary/1"},
+                   {"epsilon", finite_or_null(eps)},
+                   {"runs_finished", runs.size()},
+                   {"runs_planned", planned},
+                   {"cells", cells}};
     return out;
 }
 

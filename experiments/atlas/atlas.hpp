@@ -90,7 +90,8 @@ AtlasRun atlas_run_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json atlas_reference_to_json(const CellReference& r);
 CellReference atlas_reference_from_json(const nlohmann::json& j, const std::string& where);
 
-// atlas.csv, atlas.md and summary.json over every run and reference (runs in cell, seed order).
+// atlas.csv, atlas.md and summary.json over the runs and references given (runs in cell, seed
+// order): those of the finished units while an atlas runs, every unit's at its end.
 struct AtlasOutputs {
     std::string csv, markdown;
     nlohmann::json summary;

@@ -1,7 +1,8 @@
 // droptort atlas: the max-tortuosity atlas (experiments/atlas/atlas.hpp) from one config. Writes
 // DIR/config.json, checkpoint.jsonl (one line per finished run or reference: rerunning the same
-// command continues), atlas.csv, atlas.md, summary.json and, per cell, cells/<cell>/medium.json
-// and cells/<cell>/seed-<s>/best.json + best.png. Runs go one at a time per rank (each search uses
+// command continues), atlas.csv, atlas.md and summary.json (of the units finished so far,
+// rewritten as each ends) and, per cell, cells/<cell>/medium.json and
+// cells/<cell>/seed-<s>/best.json + best.png. Runs go one at a time per rank (each search uses
 // every thread: a time budget means the same machine share for every cell, and a CPU-time budget
 // the same compute however busy the machine is), spread over MPI ranks as the sweep's media are.
 #include <atomic>
@@ -178,6 +179,16 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
         const std::size_t finished_before = units.size() - todo.size();
         if (!global.quiet && finished_before > 0)
             std::fprintf(stderr, "atlas: resuming, %zu/%zu units done\n", finished_before, units.size());
+        // The tables of the units finished so far, rewritten as each one ends: a grid of hours can
+        // be read (and an interrupted one committed) before it is complete.
+        auto write_tables = [&] {
+            const AtlasOutputs o = atlas_outputs(c, runs, refs);
+            write_file(out / "atlas.csv", o.csv);
+            write_file(out / "atlas.md", o.markdown);
+            write_file(out / "summary.json", o.summary.dump(1) + "\n");
+            return o;
+        };
+        write_tables();
         std::FILE* ck = std::fopen(ckpt.c_str(), "ab");
         if (!ck) throw std::runtime_error("cannot write '" + ckpt.string() + "'");
         if (!has_header) {
@@ -228,10 +239,12 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
                 write_file(dir / "best.json", r.best.dump(1) + "\n");
                 write_picture(dir / "best.png", cell, r.best);
             }
-            // The checkpoint line last: a unit counts as done once its files are in place.
+            // The checkpoint line after the unit's files: a unit counts as done once they are in
+            // place. The tables follow it (a kill between the two is made good on the next start).
             std::fputs((line + "\n").c_str(), ck);
             std::fflush(ck);
             ++units_done;
+            write_tables();
         };
         std::exception_ptr failure;
         if (farm) {
@@ -272,10 +285,7 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
                              units_done.load(), units.size(), ckpt.string().c_str());
             return 130;
         }
-        const AtlasOutputs o = atlas_outputs(c, runs, refs);
-        write_file(out / "atlas.csv", o.csv);
-        write_file(out / "atlas.md", o.markdown);
-        write_file(out / "summary.json", o.summary.dump(1) + "\n");
+        const AtlasOutputs o = write_tables();
         if (!global.quiet) {
             std::printf("%s", o.markdown.c_str());
             std::printf("wrote %s/atlas.csv, atlas.md, summary.json and cells/ (%zu cells, %zu runs)\n", out.string().c_str(),
