@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the documentation site (docs/, Sphinx with myst-parser, breathe and numpydoc) into
 # build/docs/html with every warning an error, and checks its internal links. Installs what is
-# missing through scripts/deps.sh --docs; needs no build of droptort (the Python extension is
-# mocked, Doxygen reads the headers).
+# missing through scripts/deps.sh --docs; builds without droptort (the Python extension is
+# mocked, Doxygen reads the headers), but the reference pages are then the small sample's.
 #   scripts/docs.sh            (DROPTORT_EXE=path: the droptort whose reference listing to use)
 set -euo pipefail
 cd "$(dirname "$0")/.."
