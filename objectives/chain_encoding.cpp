@@ -96,9 +96,21 @@ double centre_distance(double spacing, double touching, double min_gap) {
 // q(c) gives chain c's x, y, angle, spacing and bend. The other grains keep their given place.
 // Returns the layout; 'first_of' receives each chain's first grain index.
 // Consecutive grains' surfaces keep at least min_gap apart (the spacing is raised to it).
+// With grains of unequal radii a straight line of centres is a line of bumps and dips: a small
+// grain between large ones leaves a dip that traps a rolling droplet. 'align_tops' lays the
+// grains' tops on the line instead (each centre raised by the largest radius less its own); with
+// equal radii nothing moves, bit for bit.
+double largest_radius(const Medium& base) {
+    double r = 0.0;
+    for (const Grain& g : base.grains) r = std::max(r, g.r);
+    return r;
+}
+
 template <class ChainParameters>
 std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t>& count, ChainParameters q,
-                               std::vector<std::size_t>* first_of = nullptr, double min_gap = 0.0) {
+                               std::vector<std::size_t>* first_of = nullptr, double min_gap = 0.0,
+                               bool align_tops = false) {
+    const double top = align_tops ? largest_radius(base) : 0.0;
     const std::size_t n = base.grains.size();
     const double W = base.domain.width, H = base.domain.height;
     std::vector<double> x(2 * n);
@@ -119,10 +131,11 @@ std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t
                 py += d * std::sin(dir);
                 dir += bend;
             }
-            double gx = px;
+            double gx = px, gy = py;
+            if (align_tops && base.grains[g].r != top) gy += top - base.grains[g].r;
             if (!base.domain.periodic_x && std::isfinite(gx)) gx = reflect(gx, W);
             x[2 * g] = gx;
-            x[2 * g + 1] = std::isfinite(py) ? reflect(py, H) : py;
+            x[2 * g + 1] = std::isfinite(gy) ? reflect(gy, H) : gy;
         }
     }
     return x;
@@ -226,7 +239,7 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
             const double* q = p.data() + c * kRampParameters;
             return ChainGeometry{q[0], q[1], q[2], q[3], 0.0};
         },
-        &first, min_gap);
+        &first, min_gap, true);
     // Grains kept apart cover what the start's cover: no porosity to repair (and a hidden
     // grain would sit on another).
     if (min_gap > 0.0) return x;
@@ -287,6 +300,7 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
     // clearance above the bottom (negative: it is below). Where the legs turn does not depend on
     // the drop, so a first pass with none measures the height the legs leave free.
     std::vector<double> x(2 * n);
+    const double top = largest_radius(base);  // the legs' tops on their lines, as the ramps'
     const auto lay = [&](double drop, int& turns) {
         bool right = p[5] < 0.5;
         double px = 0.0, py = 0.0;
@@ -312,9 +326,9 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
                 }
             }
             x[2 * g] = px;
-            x[2 * g + 1] = py;
+            x[2 * g + 1] = r != top ? py + (top - r) : py;
         }
-        return n > 0 ? py - base.grains[n - 1].r : 0.0;
+        return n > 0 ? x[2 * n - 1] - base.grains[n - 1].r : 0.0;
     };
     int turns = 0;
     const double free = lay(0.0, turns);

@@ -28,6 +28,9 @@
 //           horizontal to the right and to the left)
 //   spacing as for chains, in [0.5, 1.5]
 //   weight  as for chains
+// With grains of unequal radii a ramp lays their tops on its line, not their centres (each
+// centre raised by the largest radius less its own), so that a small grain between large ones
+// leaves no dip to trap a rolling droplet; with equal radii the two are the same.
 // A ramp of touching or spaced grains covers more area than the given medium's overlapping
 // grains, so its layouts would mostly break the porosity constraint. The decoder repairs that:
 // while the layout covers more of the box than the porosity constraint allows (porosity below
@@ -83,8 +86,8 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
 //   drop     the share of the height the legs leave free below them that goes between them (a
 //            leg starts a grain's diameter plus drop x free / turns below the one above), in [0, 1]
 //   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
-// Where the legs turn does not depend on the drop, so the free height is measured by laying them
-// once without it. Grains that still go below the bottom (the legs do not fit) are hidden under
+// Unequal radii: the legs' tops on their lines, as the ramps'. Where the legs turn does not
+// depend on the drop, so the free height is measured by laying them once without it. Grains that still go below the bottom (the legs do not fit) are hidden under
 // the first grain, and the ones after them too; the porosity is then repaired as the ramps' is
 // (the fewest trailing visible grains hidden under the first, by bisection), unless min_gap > 0:
 // then consecutive grains and legs keep at least that surface gap and nothing more is hidden.

@@ -483,6 +483,32 @@ TEST(RampEncoding, RepairsThePorosityByHidingTheRampsTailUnderItsHead) {
     for (std::size_t g = 1; g < m.grains.size(); ++g) EXPECT_FALSE(all[2 * g] == all[0] && all[2 * g + 1] == all[1]) << g;
 }
 
+TEST(RampEncoding, UnequalGrainsHaveTheirTopsOnTheRampsLine) {
+    // Radii 0.03 to 0.07 in turn: centres on one line would leave a dip at every small grain.
+    Medium m;
+    const double radii[] = {0.07, 0.03, 0.05, 0.04, 0.06};
+    for (int i = 0; i < 10; ++i) m.grains.push_back({0.5, 0.5, radii[i % 5]});
+    const std::vector<double> p = {0.1, 0.8, -0.2, 1.0, 1.0};
+    const std::vector<double> x = decode_ramps(m, 1, p, 0.0);
+    // The tops y + r on the line through the first grain's top, 0.2 rad downhill (x unwrapped).
+    double along = 0.0;
+    for (std::size_t g = 0; g < 10; ++g) {
+        if (g > 0) along += m.grains[g - 1].r + m.grains[g].r;
+        EXPECT_NEAR(x[2 * g + 1] + m.grains[g].r, 0.8 + 0.07 + along * std::sin(-0.2), 1e-12) << g;
+        const double cx = 0.1 + along * std::cos(-0.2);
+        EXPECT_NEAR(x[2 * g], cx - std::floor(cx), 1e-12) << g;
+    }
+    // Between walls the switchbacks' legs lay their tops the same way: along a leg (no turn in
+    // the first grains here) the tops fall by the slope over the grains' sum of radii.
+    m.domain.periodic_x = false;
+    const std::vector<double> w = decode_switchbacks(m, std::vector<double>{0.9, 0.1, 1.0, 0.1, 0.0, 0.0}, 0.0);
+    for (std::size_t g = 1; g < 4; ++g) {
+        const double d = m.grains[g - 1].r + m.grains[g].r;
+        EXPECT_NEAR((w[2 * g + 1] + m.grains[g].r) - (w[2 * g - 1] + m.grains[g - 1].r), -d * std::sin(0.1), 1e-12) << g;
+        EXPECT_NEAR(w[2 * g] - w[2 * g - 2], d * std::cos(0.1), 1e-12) << g;
+    }
+}
+
 // n equal grains of radius r in the unit box with side walls.
 Medium walls_medium(int n, double r) {
     Medium m;
