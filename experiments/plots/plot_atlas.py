@@ -78,11 +78,18 @@ def plot(folder, cells):
         ax.set_xlabel("porosity")
         ax.set_yscale("log")
         ax.grid(alpha=0.3, which="both")
-    axes[0][0].set_ylabel("droplet tortuosity T (held-out mean at eps 1e-3, stuck as 0)")
-    handles, labels = axes[0][-1].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
-    fig.suptitle("Maximum droplet tortuosity found per cell (solid), T_chain (dotted), random media (dashed)")
-    fig.tight_layout(rect=(0, 0.16, 1, 0.96))
+    axes[0][0].set_ylabel("T: held-out mean at eps 1e-3, stuck as 0")
+    # One legend for both panels: every label once, whichever panel drew it (the gap cells are
+    # periodic only, the walls panel may lack a radius).
+    legend = {}
+    for ax in axes[0]:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, h)
+    rows = -(-len(legend) // 3)
+    fig.legend(list(legend.values()), list(legend.keys()), loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.suptitle("Maximum droplet tortuosity found per cell (solid)\n"
+                 "with T_chain (dotted) and the random media's T (dashed)", fontsize=11)
+    fig.tight_layout(rect=(0, min(0.4, 0.035 * rows + 0.02), 1, 0.93))
     out = os.path.join(folder, "atlas.png")
     save_figure(fig, out, bbox_inches=None)
     return out
