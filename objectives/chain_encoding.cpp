@@ -364,6 +364,7 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
     const double half = rows > 1 ? 0.5 * along : 0.0;
     const double thickness = static_cast<double>(rows - 1) * across + 2.0 * r;
     std::vector<double> x(2 * n);
+    const double tallest = largest_radius(base);  // the top rows' tops on their lines
     bool right = p[5] < 0.5;
     double top = y0;  // the current leg's top row at its wall
     for (std::size_t g = 0; g < n; ++g) {
@@ -379,6 +380,7 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
         const double s = static_cast<double>(col) * along + shift;
         x[2 * g] = right ? r + s * std::cos(slope) : W - r - s * std::cos(slope);
         x[2 * g + 1] = top - s * std::sin(slope) - static_cast<double>(row) * across;
+        if (row == 0 && base.grains[g].r != tallest) x[2 * g + 1] += tallest - base.grains[g].r;
     }
     const std::size_t visible = visible_prefix(base, x);
     return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);
@@ -406,10 +408,13 @@ std::vector<double> decode_thick_ramp(const Medium& base, std::span<const double
     const double ux = side * std::cos(slope), uy = -std::sin(slope);
     const double nx = -side * std::sin(slope), ny = -std::cos(slope);  // down, across the ramp
     std::vector<double> x(2 * n);
+    const double tallest = largest_radius(base);
     for (std::size_t g = 0; g < n; ++g) {
         const std::size_t col = g / layers, row = g % layers;
         const double s = static_cast<double>(col) * along + (row % 2 ? 0.5 * along : 0.0);
-        const double t = static_cast<double>(row) * across;
+        // The top row's tops on its line (raised across the ramp), as a one-row ramp's.
+        const double t = row == 0 && base.grains[g].r != tallest ? base.grains[g].r - tallest
+                                                                 : static_cast<double>(row) * across;
         x[2 * g] = p[0] + s * ux + t * nx;
         x[2 * g + 1] = p[1] + s * uy + t * ny;
     }

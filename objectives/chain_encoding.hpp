@@ -118,8 +118,9 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
 //   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
 //   channel  the height between a leg's bottom row and the next leg's top row, in mean grain
 //            diameters, in [0.5, 4]
-// Grains below the bottom (and the ones after them) are hidden under the first; the porosity is
-// then repaired as the ramps' unless min_gap > 0 (then grains and legs keep that gap).
+// With unequal radii the top row's tops lie on its line, as a ramp's. Grains below the bottom
+// (and the ones after them) are hidden under the first; the porosity is then repaired as the
+// ramps' unless min_gap > 0 (then grains and legs keep that gap).
 inline constexpr int kThickSwitchbackParameters = 7;
 using ThickSwitchbackBox = ParameterBox<kThickSwitchbackParameters>;
 ThickSwitchbackBox thick_switchback_box(double height);
@@ -141,8 +142,9 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
 //   layers   the row count, the floor of the parameter, in [1, 6)
 //   channel  the gap between a winding's bottom row and the next winding's top row, in mean
 //            grain diameters, in [0.5, 4] (the ramp's slope follows: one winding per width)
-// Grains that go below the bottom are hidden under the first (the ramp ends there); the porosity
-// is then repaired as the ramps' (the fewest trailing visible grains hidden under the first).
+// With unequal radii the top row's tops lie on its line, as a ramp's. Grains that go below the
+// bottom are hidden under the first (the ramp ends there); the porosity is then repaired as the
+// ramps' (the fewest trailing visible grains hidden under the first).
 // With min_gap > 0 the grains keep at least that surface gap in and across rows and windings,
 // and nothing more is hidden.
 inline constexpr int kThickRampParameters = 6;

@@ -507,6 +507,25 @@ TEST(RampEncoding, UnequalGrainsHaveTheirTopsOnTheRampsLine) {
         EXPECT_NEAR((w[2 * g + 1] + m.grains[g].r) - (w[2 * g - 1] + m.grains[g - 1].r), -d * std::sin(0.1), 1e-12) << g;
         EXPECT_NEAR(w[2 * g] - w[2 * g - 2], d * std::cos(0.1), 1e-12) << g;
     }
+    // Thick switchbacks and thick ramps (two rows here: grains 0, 2, 4 ... on top): the top row
+    // raised by the largest radius less its own, the second row where equal radii put it.
+    Medium equal = m;
+    for (Grain& g : equal.grains) g.r = 0.05;  // the same mean radius, so the same packing
+    const std::vector<double> sp = {0.9, 0.1, 1.0, 0.1, 1.0, 0.0, 1.0};
+    const std::vector<double> ts = decode_thick_switchbacks(m, sp, 0.0), te = decode_thick_switchbacks(equal, sp, 0.0);
+    for (std::size_t g = 0; g < 10; ++g) {
+        EXPECT_NEAR(ts[2 * g], te[2 * g], 1e-12) << g;
+        EXPECT_NEAR(ts[2 * g + 1], te[2 * g + 1] + (g % 2 == 0 ? 0.07 - m.grains[g].r : 0.0), 1e-12) << g;
+    }
+    m.domain.periodic_x = equal.domain.periodic_x = true;
+    const std::vector<double> rp = {0.1, 0.9, 0.0, 1.0, 2.0, 1.0};  // to the right, two rows
+    const std::vector<double> tr = decode_thick_ramp(m, rp, 0.0), tq = decode_thick_ramp(equal, rp, 0.0);
+    const double across = 0.1 * std::sqrt(3.0) / 2.0, slope = std::atan2(across + 0.1 + 0.1, 1.0);
+    for (std::size_t g = 0; g < 10; ++g) {
+        const double lift = g % 2 == 0 ? 0.07 - m.grains[g].r : 0.0;  // across the ramp, upwards
+        EXPECT_NEAR(tr[2 * g], tq[2 * g] + lift * std::sin(slope), 1e-12) << g;
+        EXPECT_NEAR(tr[2 * g + 1], tq[2 * g + 1] + lift * std::cos(slope), 1e-12) << g;
+    }
 }
 
 // n equal grains of radius r in the unit box with side walls.
