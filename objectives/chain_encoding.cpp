@@ -86,6 +86,17 @@ std::vector<std::size_t> chain_counts(std::size_t n, int chains, int per_chain, 
     return count;
 }
 
+double largest_radius(const Medium& base) {
+    double r = 0.0;
+    for (const Grain& g : base.grains) r = std::max(r, g.r);
+    return r;
+}
+
+// The height y of a grain of radius r laid on a line of centres, raised so that its top lies
+// where the tallest grain's would: the tops of unequal grains on the line. Equal radii are left
+// exactly as they were (y itself, not y + 0).
+double raised_to_top(double y, double r, double tallest) { return r != tallest ? y + (tallest - r) : y; }
+
 // Centre distance of consecutive grains whose radii sum to 'touching': 'spacing' times it, raised
 // so that their surfaces keep at least min_gap apart when min_gap > 0.
 double centre_distance(double spacing, double touching, double min_gap) {
@@ -98,14 +109,7 @@ double centre_distance(double spacing, double touching, double min_gap) {
 // Consecutive grains' surfaces keep at least min_gap apart (the spacing is raised to it).
 // With grains of unequal radii a straight line of centres is a line of bumps and dips: a small
 // grain between large ones leaves a dip that traps a rolling droplet. 'align_tops' lays the
-// grains' tops on the line instead (each centre raised by the largest radius less its own); with
-// equal radii nothing moves, bit for bit.
-double largest_radius(const Medium& base) {
-    double r = 0.0;
-    for (const Grain& g : base.grains) r = std::max(r, g.r);
-    return r;
-}
-
+// grains' tops on the line instead (raised_to_top).
 template <class ChainParameters>
 std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t>& count, ChainParameters q,
                                std::vector<std::size_t>* first_of = nullptr, double min_gap = 0.0,
@@ -131,8 +135,8 @@ std::vector<double> lay_chains(const Medium& base, const std::vector<std::size_t
                 py += d * std::sin(dir);
                 dir += bend;
             }
-            double gx = px, gy = py;
-            if (align_tops && base.grains[g].r != top) gy += top - base.grains[g].r;
+            double gx = px;
+            const double gy = align_tops ? raised_to_top(py, base.grains[g].r, top) : py;
             if (!base.domain.periodic_x && std::isfinite(gx)) gx = reflect(gx, W);
             x[2 * g] = gx;
             x[2 * g + 1] = std::isfinite(gy) ? reflect(gy, H) : gy;
@@ -326,7 +330,7 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
                 }
             }
             x[2 * g] = px;
-            x[2 * g + 1] = r != top ? py + (top - r) : py;
+            x[2 * g + 1] = raised_to_top(py, r, top);
         }
         return n > 0 ? x[2 * n - 1] - base.grains[n - 1].r : 0.0;
     };
@@ -379,8 +383,8 @@ std::vector<double> decode_thick_switchbacks(const Medium& base, std::span<const
         const double shift = row % 2 ? half : 0.0;
         const double s = static_cast<double>(col) * along + shift;
         x[2 * g] = right ? r + s * std::cos(slope) : W - r - s * std::cos(slope);
-        x[2 * g + 1] = top - s * std::sin(slope) - static_cast<double>(row) * across;
-        if (row == 0 && base.grains[g].r != tallest) x[2 * g + 1] += tallest - base.grains[g].r;
+        const double y = top - s * std::sin(slope) - static_cast<double>(row) * across;
+        x[2 * g + 1] = row == 0 ? raised_to_top(y, base.grains[g].r, tallest) : y;
     }
     const std::size_t visible = visible_prefix(base, x);
     return hide_and_repair(base, std::move(x), visible, porosity_floor, min_gap);

@@ -87,8 +87,9 @@ std::vector<double> decode_ramps(const Medium& base, int ramps, std::span<const 
 //            leg starts a grain's diameter plus drop x free / turns below the one above), in [0, 1]
 //   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
 // Unequal radii: the legs' tops on their lines, as the ramps'. Where the legs turn does not
-// depend on the drop, so the free height is measured by laying them once without it. Grains that still go below the bottom (the legs do not fit) are hidden under
-// the first grain, and the ones after them too; the porosity is then repaired as the ramps' is
+// depend on the drop, so the free height is measured by laying them once without it. Grains
+// that still go below the bottom (the legs do not fit) are hidden under the first grain, and the
+// ones after them too; the porosity is then repaired as the ramps' is
 // (the fewest trailing visible grains hidden under the first, by bisection), unless min_gap > 0:
 // then consecutive grains and legs keep at least that surface gap and nothing more is hidden.
 inline constexpr int kSwitchbackParameters = 6;
