@@ -9,9 +9,11 @@ pass. K windings of rows of packing density rho need K c + S H / rho <= H, so th
 path is at most about K W: T <= W (1 - S / rho) / c, the channel bound, besides the grain
 count's own bound T_chain (one touching chain of every visible grain). The law to test is
 T_max = min(T_chain, T_channel(c)); a cell whose held-out T is under 0.9 T_chain is channel
-bound, and there c = W (1 - S / rho) / T. The fitted c is the median of those cells' c, and
-every cell's ratio of held-out T to the law's prediction is tabulated (walls cells too, though
-their legs obey other geometry: each costs a channel and a grain layer).
+bound, and there c = W (1 - S / rho) / T. The fitted c is the median of those cells' c; a cell
+whose T_channel at that c is still above its T_chain missed T_chain for another reason (the
+search fell short), so it leaves the fit, which is repeated until no cell leaves. Every cell's
+ratio of held-out T to the law's prediction is tabulated (walls cells too, though their legs obey
+other geometry: each costs a channel and a grain layer).
 
     python3 experiments/plots/atlas_law.py results/atlas [--rho 0.9069] [--tolerance 0.02]
 """
@@ -53,19 +55,25 @@ def law(rows, folder, rho=HEX, tolerance=0.02):
         room = width * (1.0 - solid / rho)  # W (1 - S / rho): K c = H (1 - S / rho), T ~ K W / H
         t = median(float(x["heldout_mean"]) for x in rs)
         t_chain = float(r["t_chain"])
-        bound = t < 0.9 * t_chain
+        bound = t < 0.9 * t_chain and t > 0
         cells.append({"cell": cell, "boundary": r["boundary"], "gap": float(r["gap"] or 0.0),
                       "porosity": float(r["porosity"]), "radius": float(r["radius"]), "heldout": t,
                       "t_chain": t_chain, "room": room, "channel_bound": bound,
-                      "c": room / t if bound and t > 0 else float("nan")})
-    fitted = [c["c"] for c in cells if c["boundary"] == "periodic" and c["gap"] == 0 and c["channel_bound"]]
-    c_fit = median(fitted) if fitted else float("nan")
+                      "c": room / t if bound else float("nan")})
+    while True:
+        fit = [c for c in cells if c["boundary"] == "periodic" and c["gap"] == 0 and c["channel_bound"]]
+        c_fit = median(c["c"] for c in fit) if fit else float("nan")
+        short = [c for c in fit if c["room"] / c_fit > c["t_chain"]]  # T_chain binds: a shortfall
+        if not short:
+            break
+        for c in short:
+            c["channel_bound"], c["c"] = False, float("nan")
     for c in cells:
         channel = c["room"] / c_fit if c_fit > 0 else float("inf")
         c["t_channel"] = channel
         c["predicted"] = min(c["t_chain"], channel)
         c["ratio"] = c["heldout"] / c["predicted"]
-    return cells, c_fit, len(fitted)
+    return cells, c_fit, len(fit)
 
 
 def main():

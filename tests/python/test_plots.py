@@ -303,6 +303,9 @@ def test_atlas_law_recovers_the_channel_of_a_table_that_follows_it(tmp_path):
         for seed, t in ((1, room / c), (2, room / c * 0.8), (3, room / c * 1.1)):  # the median is the law's
             rows.append([f"phi{phi}-periodic", phi, 0.02, "periodic", 0, phi, seed, t, 30.0])
     rows.append(["phi0.9-periodic", 0.9, 0.08, "periodic", 0, 0.9, 1, 2.5, 2.5])  # grain bound: T = T_chain
+    # Under 0.9 T_chain, but its T_channel at the fitted c (room 0.7: 0.7 / c = 10) is far above its
+    # T_chain of 3: the search fell short, so the cell leaves the fit.
+    rows.append(["phi0.8-periodic", 0.8, 0.05, "periodic", 0, 1.02 - 0.3 * rho, 1, 2.0, 3.0])
     rows.append(["phi0.7-walls", 0.7, 0.05, "walls", 0, 0.7, 1, 3.0, 4.0])
     with open(tmp_path / "atlas.csv", "w", newline="") as f:
         csv.writer(f).writerows([header] + rows)
@@ -311,7 +314,11 @@ def test_atlas_law_recovers_the_channel_of_a_table_that_follows_it(tmp_path):
     assert "channel c = 0.07 (median over 3 channel-bound periodic cells" in r.stdout
     with open(tmp_path / "atlas_law.csv", newline="") as f:
         law = {x["cell"]: x for x in csv.DictReader(f)}
-    assert sorted(law) == ["phi0.5-periodic", "phi0.6-periodic", "phi0.7-periodic", "phi0.7-walls", "phi0.9-periodic"]
+    assert sorted(law) == ["phi0.5-periodic", "phi0.6-periodic", "phi0.7-periodic", "phi0.7-walls", "phi0.8-periodic",
+                           "phi0.9-periodic"]
+    assert law["phi0.8-periodic"]["channel_bound"] == "False"
+    assert float(law["phi0.8-periodic"]["predicted"]) == pytest.approx(3.0)  # T_chain binds
+    assert float(law["phi0.8-periodic"]["t_channel"]) == pytest.approx(0.7 / c, rel=1e-5)
     for cell in ("phi0.5-periodic", "phi0.6-periodic", "phi0.7-periodic", "phi0.9-periodic"):
         assert float(law[cell]["ratio"]) == pytest.approx(1.0, rel=1e-5), cell
     assert law["phi0.9-periodic"]["channel_bound"] == "False"
