@@ -115,10 +115,10 @@ std::vector<double> decode_switchbacks(const Medium& base, std::span<const doubl
 //   slope    each leg's downhill angle, in [0, 0.15] radians
 //   spacing  centre distance of a row's consecutive grains over their mean diameter, in [0.8, 1.2]
 //   gap      the opening left at a leg's end, a fraction of the width, in [0.05, 0.3]
-//   legs     the leg count, the floor of the parameter, in [2, 12)
+//   legs     the leg count, the floor of the parameter, in [2, 8)
 //   side     below 0.5 the first leg starts at the left wall, else at the right, in [0, 1]
 //   channel  the height between a leg's bottom row and the next leg's top row, in mean grain
-//            diameters, in [0.5, 4]
+//            diameters, in [0.5, 2.5]
 // With unequal radii the top row's tops lie on its line, as a ramp's. Grains below the bottom
 // (and the ones after them) are hidden under the first; the porosity is then repaired as the
 // ramps' unless min_gap > 0 (then grains and legs keep that gap).

@@ -30,7 +30,9 @@ const SettingsTable<RampSearchSettings>& ramp_search_table() {
                "alternating direction; on media too dense for one row, thick legs of packed rows) instead of ramps");
         t.real("thick", &S::thick, closed(0.0, 1.0),
                "phase 1, periodic media whose visible grains, wound in one row, would leave channels narrower than "
-               "1.25 grain diameters: the share of samples that are thick ramps (1 to 5 rows stacked) instead of ramps");
+               "1.25 grain diameters: the share of samples that are thick ramps (1 to 5 rows stacked) instead of ramps; "
+               "media with side walls where one row would not: the share of the switchbacks that are thick (on "
+               "denser ones all are)");
         t.boolean("interleave", &S::interleave,
                   "phases 1 and 2 in elites rounds (a share of the samples, then the best one not refined yet is "
                   "refined); false: every sample first, then the elites best refined");
@@ -59,7 +61,8 @@ OptimizerSpec ramp_search_spec() {
         "are. Between side walls, where a ramp cannot wind around the box, a share `switchbacks` of the samples are "
         "switchbacks instead: legs from wall to wall that alternate direction and hand the droplet down; where the "
         "porosity keeps more grains visible than one ramp can wind without channels narrower than 1.25 grains, a share "
-        "`thick` are thick ramps of 1 to 5 rows (between walls, the switchbacks' legs are packed rows). Phase 1 "
+        "`thick` are thick ramps of 1 to 5 rows (between walls, the switchbacks' legs are packed rows, and elsewhere "
+        "a share `thick` of the switchbacks are thick). Phase 1 "
         "samples random ramp layouts; phase 2 refines the best of them over their ramp parameters "
         "(accept-if-better, the step halved after `patience` idle iterations); phase 3, the path-guided search over "
         "the grains themselves, takes what is left of the budget. The phases' sizes are settings, not shares of the "
@@ -168,10 +171,15 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
         // elsewhere the samples are what they were without them. The ratio depends on the
         // porosity alone, nearly (windings go as 1/r, the grain as r): from 1.4 to 1.6 at porosity
         // 0.7 (the default media, which it leaves alone), 0.8 to 1.0 at 0.6, 0.5 to 0.65 at 0.5.
+        // Between walls a one-row leg also ends in an opening and adds its slope's drop, so one-row
+        // switchbacks can leave no channel a droplet passes even where the ratio is above the bound
+        // (porosity 0.7 with 284 grains: nearly every sample infeasible or stuck); there a share
+        // `thick` of them are thick switchbacks, whose leg count and channel are parameters.
         const bool periodic = base.domain.periodic_x;
         const bool dense = one_row_channel(base, porosity_floor) < kThickBelow;
         const double other_share = periodic ? (dense ? s_.thick : 0.0) : s_.switchbacks;
-        const int other_kind = periodic ? kThick : dense ? kThickSwitchback : 0;
+        const double thick_share = periodic || dense ? 1.0 : s_.thick;  // of the other samples
+        const int other_kind = periodic ? kThick : kThickSwitchback;
         // Phase 1: random ramp layouts [from, to), K per batch, appended to 'pool' as evaluated.
         const auto sample = [&](long from, long to, std::vector<Ramps>& pool) {
             for (long i = from; i < to && !ev.stopped();) {
@@ -179,9 +187,10 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
                 for (; batch.size() < K && i < to; ++i) {
                     RandomStream rng(seed, kSampleStreams + static_cast<std::uint64_t>(i));
                     Ramps c;
-                    const bool other = other_share > 0.0 &&
-                                       RandomStream(seed, kKindStreams + static_cast<std::uint64_t>(i)).uniform() < other_share;
-                    c.count = other ? other_kind : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
+                    RandomStream kind(seed, kKindStreams + static_cast<std::uint64_t>(i));
+                    const bool other = other_share > 0.0 && kind.uniform() < other_share;
+                    const int other_count = thick_share >= 1.0 || kind.uniform() < thick_share ? other_kind : 0;
+                    c.count = other ? other_count : 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(s_.max_ramps)));
                     const RampBox box = ramp_box(c.count, base.domain.width, height);
                     for (std::size_t k = 0; k < box.lo.size(); ++k) c.p.push_back(rng.uniform(box.lo[k], box.hi[k]));
                     if (other) {

@@ -13,7 +13,9 @@
 //      whose visible grains, wound in one row from top to bottom, would leave channels narrower
 //      than 1.25 grain diameters between the windings, a share `thick` are thick ramps instead (1 to 5 rows
 //      stacked: fewer windings, wider channels), drawn in theirs; on such a medium with side
-//      walls the switchbacks are thick (legs of packed rows, objectives/chain_encoding.hpp);
+//      walls the switchbacks are thick (legs of packed rows, objectives/chain_encoding.hpp), and
+//      between walls elsewhere a share `thick` of them are (a one-row leg also ends in an opening
+//      and drops by its slope, so many one-row legs can leave no channel a droplet passes);
 //   2. refine: from each of the `elites` best samples in turn, accept-if-better over the ramp
 //      parameters (K candidates per iteration, each parameter moved uniformly in +-step x its box
 //      width, the step halved after `patience` iterations without improvement), `refine`
@@ -49,7 +51,8 @@ struct RampSearchSettings {
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves
     double switchbacks = 0.5;  // media with side walls: the share of phase 1's samples that are switchbacks
-    double thick = 0.5;        // periodic media too dense for one row: the share that are thick ramps
+    double thick = 0.5;        // periodic media too dense for one row: the share that are thick ramps;
+                               // walls that one row fits: the share of the switchbacks that are thick
     bool interleave = true; // phases 1 and 2 in `elites` rounds (see above); false: all samples first
     int race = 0;              // phase 2: starts in a racing first round (0: no racing)
     double race_margin = 0.1;  // ... a candidate whose first round is below (1 - this) x the elite's value is rejected

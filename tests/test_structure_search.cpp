@@ -270,6 +270,28 @@ TEST_F(StructureSearch, RampSearchSamplesThickRampsOnlyWhereOneRowWindsTooTightl
     ASSERT_EQ(run(search_on("dw.json", "w1", config(ramps(0.0), budget), "1")).code, 0);
     ASSERT_EQ(run(search_on("dw.json", "w2", config(ramps(0.0), budget), "2")).code, 0);
     EXPECT_EQ(trace("w1"), trace("w2"));
+    // ... all of them, whatever the share.
+    ASSERT_EQ(run(search_on("dw.json", "w5", config(ramps(0.5), budget), "1")).code, 0);
+    EXPECT_EQ(trace("w1"), trace("w5"));
+}
+
+TEST_F(StructureSearch, RampSearchSamplesAShareOfThickSwitchbacksWhereOneRowFits) {
+    // Porosity 0.8 between walls: one row of the grains would zigzag with channels wide enough,
+    // yet each leg's opening and slope can still leave none a droplet passes; a share `thick` of
+    // the switchbacks are thick ones, the same on 1 and 2 threads.
+    const auto ramps = [](double share) { return ramp_search_with("thick", share); };
+    const long budget = 24 / kShrink;
+    ASSERT_EQ(run("generate --porosity 0.8 --walls --seed 2 --out " + path("w.json")).code, 0);
+    const auto walls = [&](const std::string& out, double share, const std::string& threads) {
+        return search_on("w.json", out, config(ramps(share), budget), threads);
+    };
+    ASSERT_EQ(run(walls("t0", 0.0, "2")).code, 0);
+    ASSERT_EQ(run(walls("t1", 1.0, "2")).code, 0);
+    ASSERT_EQ(run(walls("t5", 0.5, "1")).code, 0);
+    ASSERT_EQ(run(walls("t5b", 0.5, "2")).code, 0);
+    EXPECT_NE(trace("t0"), trace("t1"));
+    EXPECT_NE(trace("t0"), trace("t5"));
+    EXPECT_EQ(trace("t5"), trace("t5b"));
 }
 
 TEST_F(StructureSearch, MapElitesExportsItsArchive) {
