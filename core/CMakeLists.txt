@@ -1,6 +1,6 @@
 add_library(droptort_core STATIC
   batch_simulation.cpp collisions.cpp constraints.cpp droplet.cpp droplet_batch.cpp forces.cpp
-  grain_grid.cpp integrator.cpp json_io.cpp json_object.cpp media_generators.cpp medium.cpp
+  droplet_recording.cpp grain_grid.cpp integrator.cpp json_io.cpp json_object.cpp media_generators.cpp medium.cpp
   sim_params.cpp simd_isa.cpp simulation.cpp traversal.cpp union_area.cpp nearest_name.cpp settings_table.cpp json_file.cpp version.cpp
   batch_kernel_sse2.cpp batch_kernel_avx2.cpp batch_kernel_avx512.cpp)
 # Inside the tree headers are "core/...", "search/..."; installed they are under

@@ -30,7 +30,9 @@ struct BatchConstants {
     double stuck_drop = 0.0, stuck_window = 0.0;
     double max_steps = 0.0;        // lround(max_time / dt), exact as a double
     double sample_interval = 1.0;  // path_sample_interval
-    bool single_step = false;      // return after every step (the driver records a compact path)
+    // > 0: return after at most this many steps (1: every step, for a compact path; the step
+    // to a lane's next snapshot, for a recording). 0: only when a lane stops.
+    long call_steps = 0;
 
     // Broadphase. use_grid: a point's candidates are its cell's list (GrainGrid::begin);
     // otherwise every entry (Broadphase::brute_force).
@@ -73,6 +75,10 @@ struct BatchLanes {
     // range inside the medium, path length, steps (as a double), steps since the last
     // path sample, pressure clamps (as a double).
     double *sx, *sy, *ref_y, *ref_t, *area_min, *area_max, *path, *steps, *since_sample, *clamps;
+    // The box of every position a point had when its collisions were resolved (the positions
+    // whose grid cells picked its candidates), since the driver last reset it: what a
+    // recording keeps to tell which grains a droplet could have met (core/droplet_recording.hpp).
+    double *seen_x0, *seen_x1, *seen_y0, *seen_y1;
     double* live;  // 1: the lane carries a droplet; 0: idle filler whose results are ignored
     double* stop;  // out: the Stop code of a live lane's droplet, 0 while it runs
     std::uint8_t* touched;     // touched[touched_row[lane] + grain] = 1 for every grain hit
@@ -96,7 +102,7 @@ inline constexpr int kScratchGroupK = 5;
 inline constexpr int kBatchScratchInts = 6;
 
 // Advances every lane by whole steps until at least one live lane's droplet stops (its code
-// in stop[lane]), or by one step with single_step; returns the number of steps taken. Needs at least one live lane.
+// in stop[lane]), or by call_steps steps; returns the number of steps taken. Needs at least one live lane.
 using BatchKernel = long (*)(const BatchConstants&, const BatchLanes&);
 
 // The kernel for 8, 16 or 32 lanes compiled for each instruction set (null for other widths).

@@ -320,6 +320,10 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     const int* __restrict count = b.iscratch + kScratchCount * L;
     std::uint8_t* __restrict touched = b.touched;
     const int* __restrict touched_row = b.touched_row;
+    double* __restrict sx0 = b.seen_x0;
+    double* __restrict sx1 = b.seen_x1;
+    double* __restrict sy0 = b.seen_y0;
+    double* __restrict sy1 = b.seen_y1;
     std::uint32_t rebuild = 0;  // one bit per lane, L <= 32
     for (int i = 0; i < n; ++i) {
         double* __restrict x = b.x + i * L;
@@ -335,6 +339,10 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             const bool in_box = (xl >= bx0[l]) & (xl <= bx1[l]) & (yl >= by0[l]) & (yl <= by1[l]);
             flag[l] = in_box ? 0.0 : 1.0;
             out[l] = in_box ? 0.0 : 1.0;
+            sx0[l] = pick(xl < sx0[l], xl, sx0[l]);
+            sx1[l] = pick(xl > sx1[l], xl, sx1[l]);
+            sy0[l] = pick(yl < sy0[l], yl, sy0[l]);
+            sy1[l] = pick(yl > sy1[l], yl, sy1[l]);
             px[l] = 0.0;
             py[l] = 0.0;
         }
@@ -635,7 +643,7 @@ long run(const BatchConstants& c, const BatchLanes& b) {
         collisions<L>(c, b);
         forces<L>(c, b);
         kick<L>(c, b);
-        if (measure<L>(c, b) || c.single_step) return steps;
+        if (measure<L>(c, b) || steps == c.call_steps) return steps;
     }
 }
 

@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "core/droplet_batch.hpp"
+#include "core/droplet_recording.hpp"
 #include "core/forces.hpp"
 #include "core/input_error.hpp"
 #include "core/traversal.hpp"
@@ -131,7 +132,7 @@ struct MediumRun {
         c.stuck_window = p.stuck_window;
         c.max_steps = static_cast<double>(max_steps);
         c.sample_interval = static_cast<double>(p.path_sample_interval);
-        c.single_step = !opt.record_path && opt.path_every > 0;
+        c.call_steps = !opt.record_path && opt.path_every > 0 ? 1 : 0;
         c.use_grid = opt.broadphase == Broadphase::grid;
         c.periodic = grid.periodic;
         c.W = grid.width;
@@ -158,6 +159,15 @@ struct MediumRun {
         c.nb_eps = pg.eps;
         c.nb_bound = pg.bound;
         c.nb_margin = kNeighbourMargin * p.R0;
+        // What a droplet's bits depend on besides its start and the cells' lists (a recording's
+        // key, MediumRecording::key): the parameters as the kernel uses them, the grid's
+        // geometry, the start height, the grain count and what is recorded of a result.
+        key = {c.np_d, static_cast<double>(c.passes), c.dt, c.h, c.inv_dt, c.gx, c.gy, c.ks, c.kd, c.nRT,
+               c.floor_area, c.k_pen, c.H, c.blowup, c.stuck_drop, c.stuck_window, c.max_steps,
+               c.sample_interval, c.use_grid ? 1.0 : 0.0, c.periodic ? 1.0 : 0.0, c.W, c.y_lo, c.y_hi,
+               c.inv_cell_w, c.inv_cell_h, static_cast<double>(c.nx), static_cast<double>(c.ny), y0,
+               static_cast<double>(grains), static_cast<double>(opt.record_path ? 0 : opt.path_every),
+               opt.reference_area, p.dt, p.max_time};
     }
     MediumRun(const MediumRun&) = delete;
     MediumRun& operator=(const MediumRun&) = delete;
@@ -175,6 +185,14 @@ struct MediumRun {
     double H = 1.0, y0 = 0.0;
     std::size_t grains = 0;
     long max_steps = 0;  // lround(max_time / dt): the real time cap
+    std::vector<double> key;
+};
+
+// Where one start's droplet resumes (core/droplet_recording.hpp): snapshot 'snapshot' of
+// 'from', or its whole result when snapshot is the number of snapshots.
+struct ResumeFrom {
+    const DropletRecording* from = nullptr;
+    long snapshot = -1;
 };
 
 // Where a block's droplets come from and where their results go.
@@ -190,6 +208,12 @@ public:
     // -1, or the step from which the droplets still running are not needed any more
     // (DropletGroupResult::decided_at so far): a lane that reaches it is dropped.
     virtual long cut() const { return -1; }
+    // Start k's recording to fill (null: not recorded), and where it resumes (null: afresh).
+    virtual DropletRecording* recording(std::size_t k) { (void)k; return nullptr; }
+    virtual const ResumeFrom* resume(std::size_t k) const { (void)k; return nullptr; }
+    virtual int record_every() const { return 0; }
+    // Start k resumed 'steps' steps in (the steps it did not simulate).
+    virtual void resumed(std::size_t k, long steps) { (void)k; (void)steps; }
 };
 
 class Block;
@@ -226,13 +250,8 @@ public:
 
     // Every lane takes a start of 'src' while it has some; the others idle.
     void fill(StartSource& src) {
-        for (int lane = 0; lane < L_; ++lane) {
-            std::size_t k;
-            if (src.take(k)) {
-                load(src, lane, lane, k);
-                ++live_;
-            }
-        }
+        for (int lane = 0; lane < L_; ++lane)
+            if (take_and_load(src, lane, lane)) ++live_;
         for (int lane = 0; lane < L_; ++lane)
             if (!batch_.live(lane) && live_ > 0) idle(lane, first_live());
     }
@@ -253,6 +272,15 @@ public:
             const long cut = src.cut();
             BatchConstants c = mr_.c;
             if (cut >= 0 && cut < mr_.max_steps) c.max_steps = static_cast<double>(cut);
+            // A recording's snapshots fall on each droplet's multiples of 'every' steps, whatever
+            // its lane's neighbours: the call ends at the first lane's next one.
+            const long every = src.record_every();
+            if (every > 0 && c.call_steps != 1) {
+                long next = every;
+                for (int lane = 0; lane < L_; ++lane)
+                    if (batch_.live(lane)) next = std::min(next, every - batch_.steps(lane) % every);
+                c.call_steps = next;
+            }
             const long steps = mr_.kernel(L_)(c, v);
             if (splitter) {
                 PoolCounters& n = splitter->counters();
@@ -269,7 +297,10 @@ public:
                     code != static_cast<int>(Stop::blow_up) && s % every_ == 0)
                     lane_path_[lane].push_back(
                         {static_cast<double>(s) * mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane)});
-                if (code == 0) continue;
+                if (code == 0) {
+                    if (every > 0 && s % every == 0) snapshot(src, lane);
+                    continue;
+                }
                 if (!(code == static_cast<int>(Stop::time_cap) && s < mr_.max_steps)) finish(src, lane);
                 else if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                 freed.push_back(lane);  // ended, or reached the cut (the cap above)
@@ -283,10 +314,7 @@ public:
                         if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                     }
             for (int lane : freed) {
-                std::size_t k;
-                if (src.take(k)) {
-                    load(src, lane, row_[lane], k);
-                } else {
+                if (!take_and_load(src, lane, row_[lane])) {
                     batch_.set_live(lane, false);
                     row_[lane] = idle_row();
                     --live_;
@@ -314,17 +342,78 @@ private:
         return -1;
     }
 
-    void load(StartSource& src, int lane, int r, std::size_t k) {
-        const SimParams& p = mr_.p;
-        Droplet d = make_droplet(p, src.x0(k), mr_.y0);
-        compute_forces(p, d);
-        double cx, cy;
-        centre_of_mass(d, cx, cy);
-        batch_.load(lane, d, cx, cy);
-        if (every_ > 0) lane_path_[lane] = {{0.0, cx, cy}};
-        start_[lane] = k;
-        row_[lane] = r;
-        std::memset(touched_.data() + static_cast<std::size_t>(r) * stride_, 0, stride_);
+    // Lane 'lane' (touched row r) takes the next start whose droplet is to run, if any: afresh,
+    // or resumed from a recording; a start whose recorded result stands ends at once.
+    bool take_and_load(StartSource& src, int lane, int r) {
+        std::size_t k;
+        while (src.take(k)) {
+            const ResumeFrom* from = src.resume(k);
+            DropletRecording* rec = src.recording(k);
+            if (from && from->snapshot == static_cast<long>(from->from->steps.size())) {
+                if (rec) *rec = *from->from;
+                src.resumed(k, from->from->result->steps);
+                src.ended(k, DropletResult(*from->from->result));
+                continue;
+            }
+            start_[lane] = k;
+            row_[lane] = r;
+            std::uint8_t* touched = touched_.data() + static_cast<std::size_t>(r) * stride_;
+            if (from) {
+                resume(src, lane, *from, rec, touched);
+                return true;
+            }
+            const SimParams& p = mr_.p;
+            Droplet d = make_droplet(p, src.x0(k), mr_.y0);
+            compute_forces(p, d);
+            double cx, cy;
+            centre_of_mass(d, cx, cy);
+            batch_.load(lane, d, cx, cy);
+            if (every_ > 0) lane_path_[lane] = {{0.0, cx, cy}};
+            std::memset(touched, 0, stride_);
+            if (rec) snapshot(src, lane);
+            return true;
+        }
+        return false;
+    }
+
+    // The lane continues the recorded droplet from its snapshot, and its recording (if any)
+    // starts as a copy of the recorded one up to there.
+    void resume(StartSource& src, int lane, const ResumeFrom& from, DropletRecording* rec, std::uint8_t* touched) {
+        const DropletRecording& d = *from.from;
+        const std::size_t j = static_cast<std::size_t>(from.snapshot), size = DropletBatch::saved_lane_size(mr_.p.np);
+        batch_.restore_lane(lane, d.state.data() + j * size);
+        std::memcpy(touched, d.touched.data() + j * mr_.grains, mr_.grains);
+        touched[mr_.grains] = 0;
+        if (every_ > 0) lane_path_[lane].assign(d.path.begin(), d.path.begin() + static_cast<long>(d.path_points[j]));
+        src.resumed(start_[lane], d.steps[j]);
+        if (!rec) return;
+        rec->steps.assign(d.steps.begin(), d.steps.begin() + static_cast<long>(j) + 1);
+        rec->state.assign(d.state.begin(), d.state.begin() + static_cast<long>((j + 1) * size));
+        rec->touched.assign(d.touched.begin(), d.touched.begin() + static_cast<long>((j + 1) * mr_.grains));
+        rec->path_points.assign(d.path_points.begin(), d.path_points.begin() + static_cast<long>(j) + 1);
+        rec->box.assign(d.box.begin(), d.box.begin() + static_cast<long>(4 * (j + 1)));
+        rec->path.assign(d.path.begin(), d.path.begin() + static_cast<long>(d.path_points[j]));
+    }
+
+    // The lane's droplet as its recording's next snapshot (DropletRecording), and its seen box
+    // emptied for the next interval.
+    void snapshot(StartSource& src, int lane) {
+        DropletRecording* rec = src.recording(start_[lane]);
+        if (!rec) return;
+        rec->steps.push_back(batch_.steps(lane));
+        const std::size_t size = DropletBatch::saved_lane_size(mr_.p.np), at = rec->state.size();
+        rec->state.resize(at + size);
+        batch_.save_lane(lane, rec->state.data() + at);
+        const std::uint8_t* touched = touched_.data() + static_cast<std::size_t>(row_[lane]) * stride_;
+        rec->touched.insert(rec->touched.end(), touched, touched + mr_.grains);
+        for (double b : {batch_.seen_x0(lane), batch_.seen_x1(lane), batch_.seen_y0(lane), batch_.seen_y1(lane)})
+            rec->box.push_back(b);
+        if (every_ > 0) {
+            const std::vector<PathPoint>& path = lane_path_[lane];
+            rec->path.insert(rec->path.end(), path.begin() + static_cast<long>(rec->path.size()), path.end());
+        }
+        rec->path_points.push_back(rec->path.size());
+        batch_.reset_seen(lane);
     }
 
     // An idle lane computes a copy of a live droplet (finite, ordinary numbers); its results
@@ -348,6 +437,13 @@ private:
         if (every_ > 0) {
             end_compact_path(lane_path_[lane], s, mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane));
             res.path = std::move(lane_path_[lane]);
+        }
+        if (DropletRecording* rec = src.recording(k)) {
+            rec->result = std::make_shared<const DropletResult>(res);
+            rec->end_box[0] = batch_.seen_x0(lane);
+            rec->end_box[1] = batch_.seen_x1(lane);
+            rec->end_box[2] = batch_.seen_y0(lane);
+            rec->end_box[3] = batch_.seen_y1(lane);
         }
         src.ended(k, std::move(res));
     }
@@ -510,8 +606,59 @@ public:
         out_.drops.assign(n, DropletResult{});
         out_.ended.assign(n, 0);
         out_.decided_at = -1;
+        out_.resumed.assign(n, 0);
         end_step_.assign(n, -1);
     }
+    // Before any block runs, for a group on the batch kernel: its recording's slots, and where
+    // each start resumes from the group's resume recording where it is compatible.
+    void prepare(const MediumRun& mr, const GrainGrid& grid) {
+        const std::size_t n = g_.x0s.size();
+        if (g_.record) {
+            MediumRecording& r = *g_.record;
+            r.grid = grid;
+            r.key = mr.key;
+            r.every = std::max(1, g_.record_every);
+            r.path_every = mr.opt.record_path ? 0 : mr.opt.path_every;
+            r.drops.assign(n, DropletRecording{});
+            for (std::size_t k = 0; k < n; ++k) r.drops[k].x0 = g_.x0s[k];
+        }
+        const MediumRecording* from = g_.resume;
+        if (!from || from->key != mr.key || from->grid.nx != grid.nx || from->grid.ny != grid.ny ||
+            from->grid.cell_start.size() != grid.cell_start.size())
+            return;
+        // The fresh droplet at a start must be the recorded snapshot 0 (the same ring): it
+        // checks what the key leaves out of the parameters (R0, max_stretch, ...).
+        const SimParams& p = mr.p;
+        const std::size_t size = DropletBatch::saved_lane_size(p.np);
+        DropletBatch probe(p.np, 8);
+        std::vector<double> fresh(size);
+        const ChangedCells changed(from->grid, grid);
+        resume_.assign(n, ResumeFrom{});
+        for (std::size_t k = 0; k < n; ++k) {
+            const double x0 = g_.x0s[k];
+            const DropletRecording* d = nullptr;
+            for (const DropletRecording& c : from->drops)
+                if (std::memcmp(&c.x0, &x0, sizeof(double)) == 0 && !c.steps.empty()) d = &c;
+            if (!d) continue;
+            Droplet drop = make_droplet(p, x0, mr.y0);
+            compute_forces(p, drop);
+            double cx, cy;
+            centre_of_mass(drop, cx, cy);
+            probe.load(0, drop, cx, cy);
+            probe.save_lane(0, fresh.data());
+            if (std::memcmp(fresh.data(), d->state.data(), size * sizeof(double)) != 0) continue;
+            resume_[k] = {d, resume_step(*d, changed)};
+            if (resume_[k].snapshot == static_cast<long>(d->steps.size())) ++reused_;
+        }
+    }
+    // The starts whose droplets will run (the others take their recorded results).
+    std::size_t to_run() const { return g_.x0s.size() - reused_; }
+    DropletRecording* recording(std::size_t k) override { return g_.record ? &g_.record->drops[k] : nullptr; }
+    const ResumeFrom* resume(std::size_t k) const override {
+        return k < resume_.size() && resume_[k].snapshot > 0 ? &resume_[k] : nullptr;
+    }
+    int record_every() const override { return g_.record ? std::max(1, g_.record_every) : 0; }
+    void resumed(std::size_t k, long steps) override { out_.resumed[k] = steps; }
     bool take(std::size_t& k) override {
         std::lock_guard<std::mutex> lock(mu_);
         if (next_ == g_.x0s.size()) return false;
@@ -571,6 +718,8 @@ private:
 
     const DropletGroup& g_;
     DropletGroupResult& out_;
+    std::vector<ResumeFrom> resume_;
+    std::size_t reused_ = 0;
     mutable std::mutex mu_;
     std::size_t next_ = 0;
     std::vector<long> end_step_;
@@ -634,7 +783,10 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
             sources[g] = std::make_unique<GroupSource>(groups[g], out[g]);
             grids[g] = std::make_unique<GrainGrid>(build_grain_grid(*groups[g].medium));
-            if (!scalar(g)) runs[g] = std::make_unique<MediumRun>(*groups[g].medium, *grids[g], p, o);
+            if (!scalar(g)) {
+                runs[g] = std::make_unique<MediumRun>(*groups[g].medium, *grids[g], p, o);
+                sources[g]->prepare(*runs[g], *grids[g]);
+            }
         }
     });
     const int threads = static_cast<int>(
@@ -654,14 +806,16 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
                 });
             continue;
         }
-        // As many blocks as simulate_droplets would make; each takes the group's next starts.
+        // As many blocks as simulate_droplets would make for the droplets that will run (a
+        // resumed group's recorded results take no lane); each takes the group's next starts.
         const MediumRun* mr = runs[g].get();
         const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(mr->widest);
-        const std::size_t blocks = std::max<std::size_t>(1, (n + per_block - 1) / per_block);
+        const std::size_t live = std::max<std::size_t>(1, src->to_run());
+        const std::size_t blocks = std::max<std::size_t>(1, (live + per_block - 1) / per_block);
         for (std::size_t b = 0; b < blocks; ++b)
-            pool.run([src, mr, n, blocks, pp = &pool] {
+            pool.run([src, mr, live, blocks, pp = &pool] {
                 if (src->exhausted()) return;
-                Block block(*mr, lanes_for((n + blocks - 1) / blocks, mr->widest));
+                Block block(*mr, lanes_for((live + blocks - 1) / blocks, mr->widest));
                 block.fill(*src);
                 block.run(*src, pp);
             });
@@ -669,6 +823,8 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
     pool.wait();
     for (std::size_t g = 0; g < G; ++g) sources[g]->close();
     if (stats) {
+        for (const DropletGroupResult& r : out)
+            for (long s : r.resumed) stats->resumed_steps += s;
         const PoolCounters& n = pool.counters();
         stats->splits += n.splits.load();
         stats->droplets_cut += n.cut.load();

@@ -8,8 +8,12 @@ namespace {
 
 constexpr std::align_val_t kAlign{64};
 constexpr int kPointArrays = 11;  // x y vx vy fx fy px py d0 half_lmax lmax2
-// sx sy ref_y ref_t area_min area_max path steps since_sample clamps live stop
-constexpr int kLaneArrays = 12;
+// sx sy ref_y ref_t area_min area_max path steps since_sample clamps seen_x0 seen_x1 seen_y0
+// seen_y1 live stop
+constexpr int kLaneArrays = 16;
+// A saved lane (DropletBatch::save_lane): the point arrays, then the measurements sx ...
+// clamps (the seen box, live and stop are not state of the droplet).
+constexpr int kSavedLaneScalars = 10;
 
 }  // namespace
 
@@ -34,12 +38,49 @@ DropletBatch::DropletBatch(int np, int lanes) : np_(np), lanes_(lanes) {
                        &v_.half_lmax, &v_.lmax2})
         *a = take(P);
     for (double** a : {&v_.sx, &v_.sy, &v_.ref_y, &v_.ref_t, &v_.area_min, &v_.area_max, &v_.path,
-                       &v_.steps, &v_.since_sample, &v_.clamps, &v_.live, &v_.stop})
+                       &v_.steps, &v_.since_sample, &v_.clamps, &v_.seen_x0, &v_.seen_x1, &v_.seen_y0,
+                       &v_.seen_y1, &v_.live, &v_.stop})
         *a = take(L);
     v_.scratch = take(kBatchScratchDoubles * L);
     v_.iscratch = reinterpret_cast<int*>(q);
     v_.touched = nullptr;
     v_.touched_row = nullptr;
+    for (int lane = 0; lane < lanes; ++lane) reset_seen(lane);
+}
+
+void DropletBatch::reset_seen(int lane) {
+    v_.seen_x0[lane] = INFINITY;
+    v_.seen_x1[lane] = -INFINITY;
+    v_.seen_y0[lane] = INFINITY;
+    v_.seen_y1[lane] = -INFINITY;
+}
+
+std::size_t DropletBatch::saved_lane_size(int np) {
+    return static_cast<std::size_t>(kPointArrays) * static_cast<std::size_t>(np) + kSavedLaneScalars;
+}
+
+void DropletBatch::save_lane(int lane, double* out) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_), n = static_cast<std::size_t>(np_);
+    const double* const point[kPointArrays] = {v_.x,  v_.y,  v_.vx, v_.vy,        v_.fx,   v_.fy,
+                                               v_.px, v_.py, v_.d0, v_.half_lmax, v_.lmax2};
+    for (const double* a : point)
+        for (std::size_t i = 0; i < n; ++i) *out++ = a[i * L + static_cast<std::size_t>(lane)];
+    for (const double* a : {v_.sx, v_.sy, v_.ref_y, v_.ref_t, v_.area_min, v_.area_max, v_.path, v_.steps,
+                            v_.since_sample, v_.clamps})
+        *out++ = a[lane];
+}
+
+void DropletBatch::restore_lane(int lane, const double* in) {
+    const std::size_t L = static_cast<std::size_t>(lanes_), n = static_cast<std::size_t>(np_);
+    double* const point[kPointArrays] = {v_.x, v_.y, v_.vx, v_.vy, v_.fx, v_.fy, v_.px, v_.py, v_.d0, v_.half_lmax, v_.lmax2};
+    for (double* a : point)
+        for (std::size_t i = 0; i < n; ++i) a[i * L + static_cast<std::size_t>(lane)] = *in++;
+    for (double* a : {v_.sx, v_.sy, v_.ref_y, v_.ref_t, v_.area_min, v_.area_max, v_.path, v_.steps,
+                      v_.since_sample, v_.clamps})
+        a[lane] = *in++;
+    reset_seen(lane);
+    v_.live[lane] = 1.0;
+    v_.stop[lane] = 0.0;
 }
 
 void DropletBatch::load(int lane, const Droplet& d, double cx, double cy) {
@@ -69,6 +110,7 @@ void DropletBatch::load(int lane, const Droplet& d, double cx, double cy) {
     v_.steps[lane] = 0.0;
     v_.since_sample[lane] = 0.0;
     v_.clamps[lane] = 0.0;
+    reset_seen(lane);
     v_.live[lane] = 1.0;
     v_.stop[lane] = 0.0;
 }
@@ -100,6 +142,10 @@ void DropletBatch::copy_lane(int lane, const DropletBatch& from, int src) {
     v_.steps[lane] = f.steps[src];
     v_.since_sample[lane] = f.since_sample[src];
     v_.clamps[lane] = f.clamps[src];
+    v_.seen_x0[lane] = f.seen_x0[src];
+    v_.seen_x1[lane] = f.seen_x1[src];
+    v_.seen_y0[lane] = f.seen_y0[src];
+    v_.seen_y1[lane] = f.seen_y1[src];
     v_.live[lane] = f.live[src];
     v_.stop[lane] = f.stop[src];
 }

@@ -2,7 +2,7 @@
 // A block of droplets side by side in SIMD lanes: the batch kernel's state (structure of
 // arrays, core/batch_kernel.hpp) and what the driver does with a lane: load a fresh droplet,
 // read a stopped one's measurements, copy a lane (to compact a block into fewer lanes).
-// Sized once; with np = 20 and 32 lanes it holds about 62 KB, plus about 28 KB of
+// Sized once; with np = 20 and 32 lanes it holds about 63 KB, plus about 28 KB of
 // per-lane neighbour lists in the kernel's scratch (core/batch_kernel.inl).
 #include <cstddef>
 #include <memory>
@@ -24,6 +24,19 @@ public:
     // Lane 'lane' becomes a copy of lane 'src' of 'from' (same np), state and measurements.
     void copy_lane(int lane, const DropletBatch& from, int src);
     void set_live(int lane, bool live) { v_.live[lane] = live ? 1.0 : 0.0; }
+    // A lane's droplet as saved_lane_size(np) doubles: its points and measurements, all the
+    // kernel carries from one step to the next but the neighbour list, which is rebuilt as
+    // needed and never changes a bit. restore_lane makes the lane live with that droplet and
+    // an empty seen box.
+    static std::size_t saved_lane_size(int np);
+    void save_lane(int lane, double* out) const;
+    void restore_lane(int lane, const double* in);
+    // The lane's seen box (BatchLanes::seen_x0 ...) emptied.
+    void reset_seen(int lane);
+    double seen_x0(int lane) const { return v_.seen_x0[lane]; }
+    double seen_x1(int lane) const { return v_.seen_x1[lane]; }
+    double seen_y0(int lane) const { return v_.seen_y0[lane]; }
+    double seen_y1(int lane) const { return v_.seen_y1[lane]; }
 
     bool live(int lane) const { return v_.live[lane] != 0.0; }
     int stop(int lane) const { return static_cast<int>(v_.stop[lane]); }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/collisions.hpp"
+#include "core/droplet_recording.hpp"
 #include "core/droplet_result.hpp"
 #include "core/grain_grid.hpp"
 #include "core/medium.hpp"
@@ -78,6 +79,17 @@ struct DropletGroup {
     const Medium* medium = nullptr;  ///< not owned; must outlive the call
     std::span<const double> x0s;     ///< the starts
     DropletGroupStop stop;           ///< none by default: every droplet runs to its end
+    /// Droplets recorded in another medium (core/droplet_recording.hpp), not owned: a start
+    /// recorded there (the same x0, bit for bit) resumes from its last snapshot before it could
+    /// have met a grain that differs, or takes the recorded result. Used only where the
+    /// recording is compatible (the same parameters, options, grid geometry, grain count and
+    /// start); every result is the same as without it.
+    const MediumRecording* resume = nullptr;
+    /// Not owned: if set, this group's droplets are recorded into it, a snapshot every
+    /// record_every steps (the batch kernel only: groups that run on the scalar kernel record
+    /// nothing).
+    MediumRecording* record = nullptr;
+    int record_every = 128;
 };
 
 /// What a pooled run did with one group.
@@ -93,6 +105,9 @@ struct DropletGroupResult {
     /// set depend only on the droplets, never on threads or scheduling: every droplet runs
     /// until it ends or reaches the step.
     long decided_at = -1;
+    /// Per start: the steps it did not simulate, taken from DropletGroup::resume (its whole
+    /// run where the recorded result stood); 0 where it started afresh or did not run.
+    std::vector<long> resumed;
 };
 
 /// What a pooled run did, added to by each call (the bench and the tests read it).
@@ -101,6 +116,7 @@ struct DropletPoolStats {
     long droplets_cut = 0;   ///< droplets dropped at their group's decision
     long lane_steps = 0;     ///< steps times lanes the batch kernel ran, idle lanes included
     long droplet_steps = 0;  ///< steps of live droplets among them
+    long resumed_steps = 0;  ///< steps not simulated: droplets resumed from a recording
 };
 
 /// Many groups of droplets (one medium and its starts each) pooled over every thread: each

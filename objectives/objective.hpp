@@ -4,10 +4,12 @@
 /// and describes its search space; everything else about a search lives in search/.
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "core/droplet_recording.hpp"
 #include "core/droplet_result.hpp"
 
 #include "objectives/evaluation.hpp"
@@ -46,6 +48,18 @@ struct EvaluationShortcuts {
     double race_below = 0.0;
 };
 
+/// Resumed droplets (core/droplet_recording.hpp), an exact saving for grain-wise moves: the
+/// candidates of a batch resume their droplets from an earlier layout's recorded ones where
+/// their grains leave them unchanged. Every Evaluation is what it would be without, bit for bit.
+struct BatchRecordings {
+    std::shared_ptr<const MediumRecording> parent;  ///< in: the earlier layout's droplets (null: none)
+    bool record = false;                            ///< in: record each simulated candidate's droplets
+    /// Out, per candidate: its droplets' recording (null where nothing was recorded), and the
+    /// steps its droplets did not simulate because they resumed.
+    std::vector<std::shared_ptr<const MediumRecording>> recorded;
+    std::vector<long> resumed_steps;
+};
+
 /// The interface of what a search maximises: a layout in, an Evaluation out.
 class Objective {
 public:
@@ -76,10 +90,12 @@ public:
     /// probe_paths(*layouts[i], shortcuts.path_every) would return, or empty where nothing was
     /// recorded (a candidate not simulated or stopped early). The default evaluates each layout
     /// with evaluate() on TBB threads, takes no shortcut and records nothing
-    /// (objectives/tortuosity_objective.cpp).
+    /// (objectives/tortuosity_objective.cpp). 'recordings', if given, asks for resumed droplets
+    /// (BatchRecordings); an objective that cannot resume leaves its outputs empty.
     virtual std::vector<Evaluation> evaluate_batch(std::span<const std::vector<double>* const> layouts,
                                                    const EvaluationShortcuts& shortcuts,
-                                                   std::vector<std::vector<std::vector<PathPoint>>>* paths) const;
+                                                   std::vector<std::vector<std::vector<PathPoint>>>* paths,
+                                                   BatchRecordings* recordings = nullptr) const;
 };
 
 }  // namespace droptort

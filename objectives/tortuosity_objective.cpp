@@ -218,7 +218,8 @@ Evaluation TortuosityObjective::evaluate(std::span<const double> layout) const {
 
 std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std::vector<double>* const> layouts,
                                                             const EvaluationShortcuts& sc,
-                                                            std::vector<std::vector<std::vector<PathPoint>>>* paths) const {
+                                                            std::vector<std::vector<std::vector<PathPoint>>>* paths,
+                                                            BatchRecordings* rec) const {
     const std::size_t n = layouts.size();
     std::vector<Evaluation> out(n);
     std::vector<Medium> media(n);
@@ -291,6 +292,14 @@ std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std:
     std::vector<Run> runs;
     for (std::size_t i = 0; i < n; ++i)
         if (simulate[i]) runs.push_back({i, std::vector<DropletResult>(n_starts), std::vector<std::uint8_t>(n_starts, 0)});
+    // Resumed droplets (BatchRecordings): each round's groups resume from the parent and are
+    // recorded; a candidate's recording is its rounds' together.
+    std::vector<std::shared_ptr<MediumRecording>> recorded(rec && rec->record ? n : 0);
+    if (rec) {
+        rec->recorded.assign(n, nullptr);
+        rec->resumed_steps.assign(n, 0);
+    }
+    std::vector<MediumRecording> round_rec;
     // A candidate decided by its stop rule: tally over the starts that ended (a start of a
     // later round never ran, so it adds no steps).
     const auto stopped = [&](Run& c, long decided_at, std::size_t never_ran) {
@@ -311,14 +320,28 @@ std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std:
                 continue;
             }
             groups.push_back({&media[c.i], round_x0s[r], st});
+            if (rec) groups.back().resume = rec->parent.get();
             live.push_back(&c);
         }
         if (groups.empty()) break;
+        round_rec.assign(recorded.empty() ? 0 : groups.size(), MediumRecording{});
+        for (std::size_t j = 0; j < round_rec.size(); ++j) groups[j].record = &round_rec[j];
         std::vector<DropletGroupResult> res = simulate_droplet_groups(groups, params_, o);
         std::vector<Run> next;
         for (std::size_t j = 0; j < live.size(); ++j) {
             Run& c = *live[j];
             DropletGroupResult& g = res[j];
+            if (rec) {
+                // The steps saved, counted as far as the droplets count in the steps.
+                for (std::size_t q = 0; q < g.resumed.size(); ++q)
+                    rec->resumed_steps[c.i] +=
+                        std::min(g.resumed[q], g.ended[q] ? g.drops[q].steps : std::max(0L, g.decided_at));
+            }
+            if (!recorded.empty()) {
+                if (!recorded[c.i]) recorded[c.i] = std::make_shared<MediumRecording>(std::move(round_rec[j]));
+                else
+                    for (DropletRecording& d : round_rec[j].drops) recorded[c.i]->drops.push_back(std::move(d));
+            }
             for (std::size_t q = 0; q < round_of[r].size(); ++q) {
                 const std::size_t k = round_of[r][q];
                 c.drops[k] = std::move(g.drops[q]);
@@ -350,6 +373,8 @@ std::vector<Evaluation> TortuosityObjective::evaluate_batch(std::span<const std:
         }
         runs = std::move(next);
     }
+    for (std::size_t i = 0; i < recorded.size(); ++i)
+        if (recorded[i] && !recorded[i]->drops.empty()) rec->recorded[i] = std::move(recorded[i]);
     return out;
 }
 
@@ -370,8 +395,13 @@ std::vector<std::vector<PathPoint>> TortuosityObjective::probe_paths(std::span<c
 // layout evaluated on its own, in parallel.
 std::vector<Evaluation> Objective::evaluate_batch(std::span<const std::vector<double>* const> layouts,
                                                   const EvaluationShortcuts& shortcuts,
-                                                  std::vector<std::vector<std::vector<PathPoint>>>* paths) const {
+                                                  std::vector<std::vector<std::vector<PathPoint>>>* paths,
+                                                  BatchRecordings* recordings) const {
     (void)shortcuts;
+    if (recordings) {
+        recordings->recorded.assign(layouts.size(), nullptr);
+        recordings->resumed_steps.assign(layouts.size(), 0);
+    }
     std::vector<Evaluation> out(layouts.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, layouts.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = evaluate(*layouts[i]);

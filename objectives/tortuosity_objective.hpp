@@ -72,9 +72,13 @@ public:
     /// The batch pooled over every thread (simulate_droplet_groups), with the shortcuts the
     /// settings allow: stop_at_failure always, stop_at_stuck and the porosity skips under
     /// infeasible "reject" only (under "penalty" an infeasible fitness needs the value).
+    /// With 'recordings', the droplets resume from recordings->parent and are recorded (the
+    /// robust objective's batch kernel; the single objective's one droplet runs on the scalar
+    /// kernel, which records nothing).
     std::vector<Evaluation> evaluate_batch(std::span<const std::vector<double>* const> layouts,
                                            const EvaluationShortcuts& shortcuts,
-                                           std::vector<std::vector<std::vector<PathPoint>>>* paths) const override;
+                                           std::vector<std::vector<std::vector<PathPoint>>>* paths,
+                                           BatchRecordings* recordings = nullptr) const override;
 
     /// The droplet starts, in order: x0 + ε u_k (single: the middle), then (k + v_k) W / M.
     const std::vector<double>& start_xs() const { return starts_; }

@@ -165,6 +165,7 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
     std::vector<Evaluation> fresh(n);
     recorded_.clear();
     recorded_every_ = 0;
+    batch_droplets_.clear();
     // The shortcuts the optimizer declared, less the savings switched off (they ride on the
     // pooled path).
     EvaluationShortcuts sc = savings_.pooled ? shortcuts_ : EvaluationShortcuts{};
@@ -192,9 +193,18 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         for (std::size_t j = 0; j < at.size(); ++j) fresh[at[j]] = std::move(done[j]);
     } else if (pooled) {
         std::vector<std::vector<std::vector<PathPoint>>> paths;
+        BatchRecordings droplets;
+        const bool resume = moves_ && savings_.resumed;
+        droplets.parent = parent_.recording;
+        droplets.record = resume;
         std::vector<Evaluation> done =
-            todo.empty() ? std::vector<Evaluation>{} : objective_.evaluate_batch(todo, sc, sc.path_every > 0 ? &paths : nullptr);
+            todo.empty() ? std::vector<Evaluation>{}
+                         : objective_.evaluate_batch(todo, sc, sc.path_every > 0 ? &paths : nullptr, resume ? &droplets : nullptr);
         if (done.size() != todo.size()) throw std::runtime_error("the objective returned a wrong number of evaluations");
+        for (std::size_t j = 0; resume && j < droplets.recorded.size() && j < at.size(); ++j) {
+            resumed_steps_ += j < droplets.resumed_steps.size() ? droplets.resumed_steps[j] : 0;
+            if (droplets.recorded[j]) batch_droplets_.push_back({batch[at[j]], std::move(droplets.recorded[j])});
+        }
         for (std::size_t j = 0; j < at.size(); ++j) {
             if (sc.path_every > 0 && j < paths.size() && !paths[j].empty())
                 recorded_.push_back({at[j], batch[at[j]], done[j].steps, std::move(paths[j])});
@@ -232,6 +242,20 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
     return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 }  // namespace
+
+void Evaluator::moves_of(const std::vector<double>& x) {
+    moves_ = true;
+    if (parent_.recording && same_bits(parent_.x, x)) return;
+    parent_ = {x, nullptr};
+    for (Droplets& d : batch_droplets_)
+        if (same_bits(d.x, x)) parent_.recording = d.recording;
+}
+
+void Evaluator::end_moves() {
+    moves_ = false;
+    parent_ = {};
+    batch_droplets_.clear();
+}
 
 const std::vector<std::vector<PathPoint>>* Evaluator::recorded_paths(std::size_t k, int every) const {
     if (every != recorded_every_) return nullptr;

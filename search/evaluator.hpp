@@ -46,6 +46,7 @@ struct ExactSavings {
     bool skip_decided = true;    ///< the optimizer's porosity skips
     bool recorded_paths = true;  ///< probe_paths() served from the evaluation's recording
     bool parallel_decode = true; ///< the ramp search decodes a batch's candidates in parallel
+    bool resumed = true;         ///< grain-wise moves resume the droplets of the layout moved (moves_of)
 };
 
 /// Evaluates candidates for an optimizer under a budget, and keeps the best, the trace and the checkpoint.
@@ -128,6 +129,29 @@ public:
     std::vector<std::vector<PathPoint>> probe_paths(const std::vector<double>& x, int every);
     /// The recorded paths of candidate k of the last batch, if recorded at 'every'.
     const std::vector<std::vector<PathPoint>>* recorded_paths(std::size_t k, int every) const;
+    /// Grain-wise moves (ExactSavings::resumed): the optimizer's next candidates are small moves
+    /// of layout x, a candidate it evaluated before. While moves are declared, every simulated
+    /// candidate's droplets are recorded, and the candidates' droplets resume from x's
+    /// recorded ones where their grains leave them unchanged (core/droplet_recording.hpp): the
+    /// same evaluations bit for bit, fewer steps. x's recording is found among the last
+    /// batch's candidates or is the one declared before; without one the next batch runs
+    /// afresh (and is recorded). Not with a farm (its ranks keep no recordings).
+    void moves_of(const std::vector<double>& x);
+    /// Ends the declaration (and drops the recordings).
+    void end_moves();
+    /// Declares moves for as long as it lives (of(x) names the layout moved).
+    class Moves {
+    public:
+        explicit Moves(Evaluator& ev) : ev_(ev) {}
+        ~Moves() { ev_.end_moves(); }
+        void of(const std::vector<double>& x) { ev_.moves_of(x); }
+        Moves(const Moves&) = delete;
+        Moves& operator=(const Moves&) = delete;
+
+    private:
+        Evaluator& ev_;
+    };
+    long resumed_steps() const { return resumed_steps_; }  ///< steps resumed droplets did not simulate
     long probes() const { return probes_; }                  ///< probe_paths() calls
     long probes_served() const { return probes_served_; }    ///< ... served from a recording
     long probe_steps_saved() const { return probe_steps_saved_; }  ///< steps those probes did not simulate
@@ -181,6 +205,16 @@ private:
     };
     std::vector<Recording> recorded_;
     int recorded_every_ = 0;
+    // Grain-wise moves (moves_of): the layout moved and its droplets' recording, and the last
+    // batch's candidates' recordings.
+    struct Droplets {
+        std::vector<double> x;
+        std::shared_ptr<const MediumRecording> recording;
+    };
+    bool moves_ = false;
+    Droplets parent_;
+    std::vector<Droplets> batch_droplets_;
+    long resumed_steps_ = 0;
     long probes_ = 0, probes_served_ = 0, probe_steps_saved_ = 0;
 };
 

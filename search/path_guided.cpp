@@ -154,6 +154,10 @@ void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream
     // and the paths only of the one it accepts: the evaluation records them (path_every).
     const Evaluator::Shortcuts declared(ev, Evaluator::fitness_only(grains.empty() ? 0 : s.path_every));
     auto paths = grains.empty() ? std::vector<std::vector<PathPoint>>{} : ev.probe_paths(current, s.path_every);
+    // A candidate moves a few grains of the current layout: its droplets resume from the
+    // current one's where those grains leave them unchanged (Evaluator::moves_of).
+    Evaluator::Moves moves(ev);
+    moves.of(current);
     for (long it = 1; !ev.stopped(); ++it) {
         std::vector<std::vector<double>> batch(static_cast<std::size_t>(s.batch), current);
         for (int k = 0; k < s.batch; ++k) {
@@ -167,6 +171,7 @@ void path_guided_descent(Evaluator& ev, std::uint64_t seed, std::uint64_t stream
         if (pick >= 0) {
             current = batch[static_cast<std::size_t>(pick)];
             cur = *results[static_cast<std::size_t>(pick)];
+            moves.of(current);
             if (!grains.empty() && !ev.stopped()) paths = ev.probe_paths(current, s.path_every);
         }
     }

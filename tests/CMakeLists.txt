@@ -3,7 +3,8 @@ add_executable(droptort_tests
   test_free_fall.cpp test_collisions.cpp test_media.cpp test_union_area.cpp test_json.cpp
   test_determinism.cpp test_cli.cpp test_search.cpp test_search_cli.cpp test_fits.cpp test_sweep_cli.cpp
   test_batch_kernel.cpp test_pagmo.cpp test_compare.cpp test_structure_search.cpp test_convergence.cpp
-  test_presets.cpp test_session.cpp test_atlas.cpp test_exact_savings.cpp test_racing.cpp)
+  test_presets.cpp test_session.cpp test_atlas.cpp test_exact_savings.cpp test_racing.cpp
+  test_droplet_recording.cpp)
 target_link_libraries(droptort_tests PRIVATE droptort_experiments GTest::gtest_main)
 droptort_precompile(droptort_tests <gtest/gtest.h>)
 droptort_glue(droptort_tests)

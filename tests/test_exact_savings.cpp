@@ -1,11 +1,12 @@
 // The exact savings of the evaluation path (docs/contributing.md#exact-savings): pooling a
 // batch's droplets over every thread, stopping a candidate once its stuck or failed starts
 // decide it, not simulating one whose porosity decides it, serving probe_paths from the
-// evaluation's recording, and decoding a ramp batch in parallel. Each one, alone and all
-// together, on several optimizers, a periodic medium and one between walls, on 1 and 2
-// threads, makes the same decisions as none of them: every candidate the same (its hash), the
-// same best and improvements, the same counts, every feasible candidate's record bit for bit.
-// And each saves something where it should.
+// evaluation's recording, decoding a ramp batch in parallel, and resuming the droplets of
+// grain-wise moves from the layout moved. Each one, alone and all together, on several
+// optimizers, a periodic medium and one between walls, on 1 and 2 threads, makes the same
+// decisions as none of them: every candidate the same (its hash), the same best and
+// improvements, the same counts, every feasible candidate's record bit for bit. And each saves
+// something where it should.
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -46,6 +47,7 @@ struct Outcome {
     long count = 0, failed = 0;
     std::string stop;
     long probes = 0, probes_served = 0, probe_steps_saved = 0;
+    long resumed_steps = 0;
 };
 
 struct Case {
@@ -95,12 +97,13 @@ Outcome search(const Case& c, const ExactSavings& savings, int threads, long eva
     o.probes = ev.probes();
     o.probes_served = ev.probes_served();
     o.probe_steps_saved = ev.probe_steps_saved();
+    o.resumed_steps = ev.resumed_steps();
     return o;
 }
 
 ExactSavings none() {
     ExactSavings s;
-    s.pooled = s.stop_decided = s.skip_decided = s.recorded_paths = s.parallel_decode = false;
+    s.pooled = s.stop_decided = s.skip_decided = s.recorded_paths = s.parallel_decode = s.resumed = false;
     return s;
 }
 
@@ -119,6 +122,9 @@ std::vector<std::pair<std::string, ExactSavings>> variants() {
     s.skip_decided = false;
     s.recorded_paths = true;
     v.push_back({"pooled + recorded paths", s});
+    s.recorded_paths = false;
+    s.resumed = true;
+    v.push_back({"pooled + resumed", s});
     s = none();
     s.parallel_decode = true;
     v.push_back({"parallel decode", s});
@@ -216,7 +222,7 @@ std::vector<Case> cases() {
 TEST(ExactSavings, EachSavingAloneAndAllMakeTheSameDecisions) {
     std::map<std::string, long> taken;  // over the cases: shortcut -> candidates
     long served = 0;
-    std::map<std::string, long> served_by;
+    std::map<std::string, long> served_by, resumed_by;
     for (const Case& c : cases()) {
         const std::string name = c.optimizer + ", " + c.medium + ", " + c.objective.infeasible;
         const Outcome ref = search(c, none(), 1);
@@ -234,6 +240,9 @@ TEST(ExactSavings, EachSavingAloneAndAllMakeTheSameDecisions) {
             if (!s.recorded_paths) {
                 EXPECT_EQ(got.probes_served, 0) << name << ", " << label;
             }
+            if (!s.resumed) {
+                EXPECT_EQ(got.resumed_steps, 0) << name << ", " << label;
+            }
             if (c.objective.infeasible == "penalty") {
                 EXPECT_TRUE(n.empty()) << name << ", " << label;
             }
@@ -241,6 +250,7 @@ TEST(ExactSavings, EachSavingAloneAndAllMakeTheSameDecisions) {
                 for (const auto& [k, count] : n) taken[c.optimizer + " " + k] += count;
                 served += got.probes_served;
                 served_by[c.optimizer] += got.probes_served;
+                resumed_by[c.optimizer] += got.resumed_steps;
                 // What recorded paths save: a probe's simulation of the candidate, each time.
                 if (got.probes_served > 0) {
                     EXPECT_GT(got.probe_steps_saved, 0) << name;
@@ -263,6 +273,8 @@ TEST(ExactSavings, EachSavingAloneAndAllMakeTheSameDecisions) {
     EXPECT_GT(taken["ramp-search stopped"], 0);
     EXPECT_GT(served, 0);
     for (const char* opt : {"path-guided", "beam"}) EXPECT_GT(served_by[opt], 0) << opt;
+    // Path-guided moves (and the ramp search's polish, which is one) resume their droplets.
+    EXPECT_GT(resumed_by["path-guided"], 0);
     EXPECT_EQ(taken["beam stopped"], 0) << "beam keeps stuck children by value: never stopped";
 }
 

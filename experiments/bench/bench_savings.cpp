@@ -114,13 +114,74 @@ void bench_kernel(int rounds) {
                 stats.splits);
 }
 
+// ---- resumed: grain-wise moves of one layout, fresh and resumed from its recording ----
+
+void bench_resumed(int rounds) {
+    const Medium base = default_medium();
+    const SimParams p;
+    const TortuosityObjective objective(base, p, ObjectiveSettings{}, 1);
+    const std::vector<double>& starts = objective.start_xs();
+    MediumRecording parent;
+    {
+        DropletGroup g{&base, starts, {}};
+        g.record = &parent;
+        simulate_droplet_groups(std::span<const DropletGroup>(&g, 1), p);
+    }
+    // 8 children, each with one grain moved (grains spread over the box).
+    std::vector<Medium> media;
+    for (std::size_t k = 0; k < 8; ++k) {
+        Medium m = base;
+        Grain& g = m.grains[(k * 5 + 2) % m.grains.size()];
+        g.x += 0.003;
+        g.y += 0.002;
+        media.push_back(std::move(m));
+    }
+    std::vector<double> fresh_t, resumed_t, ratio;
+    DropletPoolStats fs, rs;
+    double steps = 0.0;
+    for (int r = 0; r < rounds; ++r) {
+        std::vector<DropletGroup> groups;
+        for (const Medium& m : media) groups.push_back({&m, starts, {}});
+        DropletPoolStats a, b;
+        Clock::time_point t0 = Clock::now();
+        const auto fresh = simulate_droplet_groups(groups, p, SimOptions{}, &a);
+        const double ta = seconds_since(t0);
+        for (DropletGroup& g : groups) g.resume = &parent;
+        t0 = Clock::now();
+        const auto resumed = simulate_droplet_groups(groups, p, SimOptions{}, &b);
+        const double tb = seconds_since(t0);
+        steps = 0.0;
+        for (std::size_t i = 0; i < media.size(); ++i)
+            for (std::size_t k = 0; k < starts.size(); ++k) {
+                steps += static_cast<double>(fresh[i].drops[k].steps);
+                if (fresh[i].drops[k].steps != resumed[i].drops[k].steps ||
+                    fresh[i].drops[k].path_length != resumed[i].drops[k].path_length) {
+                    std::fprintf(stderr, "resumed result differs (candidate %zu, start %zu)\n", i, k);
+                    std::exit(1);
+                }
+            }
+        fresh_t.push_back(ta);
+        resumed_t.push_back(tb);
+        ratio.push_back(tb / ta);
+        fs = a;
+        rs = b;
+    }
+    std::printf("resumed: 8 layouts of one grain moved x %zu starts, %.0f droplet steps, %d rounds\n", starts.size(),
+                steps, rounds);
+    std::printf("  steps resumed           %8.3f of the steps\n", static_cast<double>(rs.resumed_steps) / steps);
+    std::printf("  resumed / fresh         %8.3f %s (time ratio pair by pair)\n", median(ratio), range(ratio).c_str());
+    std::printf("  lane use fresh, resumed %8.3f %8.3f (live droplet steps / lane steps)\n",
+                static_cast<double>(fs.droplet_steps) / static_cast<double>(std::max(1L, fs.lane_steps)),
+                static_cast<double>(rs.droplet_steps) / static_cast<double>(std::max(1L, rs.lane_steps)));
+}
+
 // ---- search: one run per variant ----
 
 struct Run {
     double seconds = 0.0;
     std::vector<EvalRecord> records;
     std::optional<Improvement> best;
-    long probe_steps_saved = 0, probes_served = 0;
+    long probe_steps_saved = 0, probes_served = 0, resumed_steps = 0;
 };
 
 Run run_search(const SearchConfig& config, const Medium& start, const ExactSavings& savings) {
@@ -140,13 +201,14 @@ Run run_search(const SearchConfig& config, const Medium& start, const ExactSavin
     run.best = ev.best();
     run.probe_steps_saved = ev.probe_steps_saved();
     run.probes_served = ev.probes_served();
+    run.resumed_steps = ev.resumed_steps();
     return run;
 }
 
 ExactSavings variant(const std::string& name) {
     ExactSavings s;
     if (name == "all") return s;
-    s.pooled = s.stop_decided = s.skip_decided = s.recorded_paths = s.parallel_decode = false;
+    s.pooled = s.stop_decided = s.skip_decided = s.recorded_paths = s.parallel_decode = s.resumed = false;
     if (name == "none") return s;
     if (name == "decode") {
         s.parallel_decode = true;
@@ -157,7 +219,8 @@ ExactSavings variant(const std::string& name) {
     if (name == "stop") s.stop_decided = true;
     else if (name == "skip") s.skip_decided = true;
     else if (name == "paths") s.recorded_paths = true;
-    else throw std::runtime_error("unknown variant '" + name + "' (none, pooled, stop, skip, paths, decode, all)");
+    else if (name == "resumed") s.resumed = true;
+    else throw std::runtime_error("unknown variant '" + name + "' (none, pooled, stop, skip, paths, resumed, decode, all)");
     return s;
 }
 
@@ -194,8 +257,8 @@ void bench_search(const SearchConfig& config, const Medium& start, const std::ve
     const long evaluations = static_cast<long>(last[names.front()].records.size());
     std::printf("search: %s, %ld evaluations, seed %llu, %d rounds\n", config.optimizer.c_str(), evaluations,
                 static_cast<unsigned long long>(config.seed), rounds);
-    std::printf("  %-8s %10s %12s %22s %14s %14s %14s %14s\n", "variant", "seconds", "evals/s", "time / none",
-                "steps", "stopped saved", "skipped saved", "probes saved");
+    std::printf("  %-8s %10s %12s %22s %14s %14s %14s %14s %14s\n", "variant", "seconds", "evals/s", "time / none",
+                "steps", "stopped saved", "skipped saved", "probes saved", "resumed saved");
     const Run* ref = last.count("none") ? &last["none"] : nullptr;
     for (const std::string& n : names) {
         const Run& run = last[n];
@@ -210,8 +273,8 @@ void bench_search(const SearchConfig& config, const Medium& start, const std::ve
         }
         const double s = median(secs[n]);
         std::string ratio = ratios.count(n) ? (std::to_string(median(ratios[n])).substr(0, 5) + " " + range(ratios[n])) : "-";
-        std::printf("  %-8s %10.2f %12.2f %22s %14ld %14ld %14ld %14ld\n", n.c_str(), s, evaluations / s, ratio.c_str(),
-                    steps, stopped, skipped, run.probe_steps_saved);
+        std::printf("  %-8s %10.2f %12.2f %22s %14ld %14ld %14ld %14ld %14ld\n", n.c_str(), s, evaluations / s,
+                    ratio.c_str(), steps, stopped, skipped, run.probe_steps_saved, run.resumed_steps);
     }
     if (ref) std::printf("  decisions identical to none: %s\n", identical ? "yes" : "NO");
     if (!identical) std::exit(1);
@@ -236,7 +299,7 @@ int main(int argc, char** argv) {
         std::uint64_t seed = 1;
         int rounds = 3;
         bool kernel = true;
-        std::vector<std::string> names = {"none", "pooled", "stop", "skip", "paths", "decode", "all"};
+        std::vector<std::string> names = {"none", "pooled", "stop", "skip", "paths", "resumed", "decode", "all"};
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
             auto value = [&]() -> std::string {
@@ -256,7 +319,8 @@ int main(int argc, char** argv) {
             } else {
                 std::fprintf(stderr,
                              "usage: droptort_bench_savings [--evaluations N] [--optimizer NAME] [--config FILE] "
-                             "[--seed S] [--rounds R] [--variants none,pooled,stop,skip,paths,decode,all] [--no-kernel]\n");
+                             "[--seed S] [--rounds R] [--variants none,pooled,stop,skip,paths,resumed,decode,all] "
+                             "[--no-kernel]\n");
                 return 2;
             }
         }
@@ -269,7 +333,10 @@ int main(int argc, char** argv) {
         config.seed = seed;
         resolve_optimizer_settings(config);
         const Medium start = resolve_medium(config);
-        if (kernel) bench_kernel(rounds);
+        if (kernel) {
+            bench_kernel(rounds);
+            bench_resumed(rounds);
+        }
         bench_search(config, start, names, rounds);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "droptort_bench_savings: %s\n", e.what());
