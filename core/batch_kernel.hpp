@@ -33,6 +33,7 @@ struct BatchConstants {
     // > 0: return after at most this many steps (1: every step, for a compact path; the step
     // to a lane's next snapshot, for a recording). 0: only when a lane stops.
     long call_steps = 0;
+    bool track_seen = false;       // keep BatchLanes' seen box (a recording needs it)
 
     // Broadphase. use_grid: a point's candidates are its cell's list (GrainGrid::begin);
     // otherwise every entry (Broadphase::brute_force).

@@ -320,10 +320,26 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     const int* __restrict count = b.iscratch + kScratchCount * L;
     std::uint8_t* __restrict touched = b.touched;
     const int* __restrict touched_row = b.touched_row;
-    double* __restrict sx0 = b.seen_x0;
-    double* __restrict sx1 = b.seen_x1;
-    double* __restrict sy0 = b.seen_y0;
-    double* __restrict sy1 = b.seen_y1;
+    if (c.track_seen) {
+        // The positions before collisions, whose cells pick the candidates, into the seen box
+        // (a loop of its own: inside the point loop below it cost a third of the step).
+        double* __restrict sx0 = b.seen_x0;
+        double* __restrict sx1 = b.seen_x1;
+        double* __restrict sy0 = b.seen_y0;
+        double* __restrict sy1 = b.seen_y1;
+        for (int i = 0; i < n; ++i) {
+            const double* __restrict x = b.x + i * L;
+            const double* __restrict y = b.y + i * L;
+#pragma omp simd
+            for (int l = 0; l < L; ++l) {
+                const double xl = x[l], yl = y[l];
+                sx0[l] = pick(xl < sx0[l], xl, sx0[l]);
+                sx1[l] = pick(xl > sx1[l], xl, sx1[l]);
+                sy0[l] = pick(yl < sy0[l], yl, sy0[l]);
+                sy1[l] = pick(yl > sy1[l], yl, sy1[l]);
+            }
+        }
+    }
     std::uint32_t rebuild = 0;  // one bit per lane, L <= 32
     for (int i = 0; i < n; ++i) {
         double* __restrict x = b.x + i * L;
@@ -339,10 +355,6 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             const bool in_box = (xl >= bx0[l]) & (xl <= bx1[l]) & (yl >= by0[l]) & (yl <= by1[l]);
             flag[l] = in_box ? 0.0 : 1.0;
             out[l] = in_box ? 0.0 : 1.0;
-            sx0[l] = pick(xl < sx0[l], xl, sx0[l]);
-            sx1[l] = pick(xl > sx1[l], xl, sx1[l]);
-            sy0[l] = pick(yl < sy0[l], yl, sy0[l]);
-            sy1[l] = pick(yl > sy1[l], yl, sy1[l]);
             px[l] = 0.0;
             py[l] = 0.0;
         }

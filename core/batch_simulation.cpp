@@ -275,6 +275,7 @@ public:
             // A recording's snapshots fall on each droplet's multiples of 'every' steps, whatever
             // its lane's neighbours: the call ends at the first lane's next one.
             const long every = src.record_every();
+            c.track_seen = every > 0;
             if (every > 0 && c.call_steps != 1) {
                 long next = every;
                 for (int lane = 0; lane < L_; ++lane)

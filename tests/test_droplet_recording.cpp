@@ -177,6 +177,8 @@ TEST(DropletRecording, AStopRuleDecidesTheSameWithResumedDroplets) {
         return r;
     }();
     const Recorded resumed = run(child, x0s, &first.recording, {}, stop);
+    ASSERT_GE(plain.result.decided_at, 0) << "the rule decides this group";
+    EXPECT_GT(total(resumed.result.resumed), 0);
     EXPECT_EQ(plain.result.decided_at, resumed.result.decided_at);
     EXPECT_EQ(plain.result.ended, resumed.result.ended);
     for (std::size_t k = 0; k < x0s.size(); ++k)
