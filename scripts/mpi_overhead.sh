@@ -5,10 +5,17 @@
 # units per second of the distributed phase, and of units per CPU-second of the whole command
 # (user + system of every process, mpirun's included), which a machine shared with other jobs
 # does not skew.
-#   scripts/mpi_overhead.sh [PAIRS]      (default 3 pairs; builds droptort if needed)
+#   scripts/mpi_overhead.sh [PAIRS] [short|long]   (default 3 pairs, short; builds droptort if needed)
+# short: jobs of 1 to 8 seconds on 2 cores (start-up weighs); long: about a minute each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pairs="${1:-3}"
+size="${2:-short}"
+case $size in
+    short) media=40 budget=40 evals=320 ;;
+    long) media=3200 budget=320 evals=9600 ;;
+    *) echo "mpi_overhead.sh: the size must be short or long (got '$size')" >&2; exit 2 ;;
+esac
 bash scripts/build.sh release droptort >/dev/null
 exe="$PWD/build/release/experiments/droptort"
 mpi="mpirun --oversubscribe -n 2"
@@ -16,7 +23,7 @@ mpi="mpirun --oversubscribe -n 2"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cat >"$work/sweep.json" <<'JSON'
-{"porosities": [0.6, 0.7, 0.8, 0.9], "media": 40, "droplets": 8, "seed": 3,
+{"porosities": [0.6, 0.7, 0.8, 0.9], "media": MEDIA, "droplets": 8, "seed": 3,
  "fig3": {"droplets": 0}, "fig5": {"porosity": 0}, "sensitivity": {"media": 0}}
 JSON
 cat >"$work/compare.json" <<'JSON'
@@ -24,8 +31,10 @@ cat >"$work/compare.json" <<'JSON'
  "optimizers": [{"name": "local-search"}, {"name": "random-search", "settings": {"batch": 4}},
                 {"name": "nlopt:LN_COBYLA"}, {"name": "pagmo:cmaes"}],
  "objectives": [{"label": "robust", "kind": "robust", "starts": 8, "jitter": 1e-3}],
- "instances": {"count": 2}, "seeds": 2, "budget": {"evaluations": 40}, "held_out": {"starts": 8}}
+ "instances": {"count": 2}, "seeds": 2, "budget": {"evaluations": BUDGET}, "held_out": {"starts": 8}}
 JSON
+sed -i "s/MEDIA/$media/" "$work/sweep.json"
+sed -i "s/BUDGET/$budget/" "$work/compare.json"
 cat >"$work/search.json" <<'JSON'
 {"optimizer": "path-guided", "optimizer_settings": {"batch": 8},
  "objective": {"kind": "robust", "starts": 8, "jitter": 1e-3}, "robustness": {"starts": 8}, "seed": 1}
@@ -40,13 +49,13 @@ run_one() {  # workload side
     case $w in
     sweep) $timed $pre "$exe" $flags sweep --config "$work/sweep.json" --out "$out" >/dev/null 2>"$out.err"
            secs=$(python3 -c "import json;print(json.load(open('$out/summary.json'))['sweep_seconds_this_run'])")
-           units=$((4 * 40 * 8)) ;;  # droplets
+           units=$((4 * media * 8)) ;;  # droplets
     compare) $timed $pre "$exe" $flags compare --config "$work/compare.json" --out "$out" >/dev/null 2>"$out.err"
            t1=$(date +%s.%N); secs=$(python3 -c "print($t1 - $t0)")
-           units=$((4 * 2 * 2 * 40)) ;;  # evaluations
-    search) $timed $pre "$exe" $flags search --config "$work/search.json" --evaluations 320 --out "$out" >/dev/null 2>"$out.err"
+           units=$((4 * 2 * 2 * budget)) ;;  # evaluations
+    search) $timed $pre "$exe" $flags search --config "$work/search.json" --evaluations "$evals" --out "$out" >/dev/null 2>"$out.err"
            secs=$(tail -1 "$out/trace.csv" | cut -d, -f3)
-           units=320 ;;
+           units=$evals ;;
     esac
     traffic=$(grep -o "MPI: .*" "$out.err" | tr ',' ';' || true)
     cpu=$(python3 -c "print($(tail -1 "$out.cpu"))")

@@ -170,7 +170,7 @@ Command add_atlas_command(CLI::App& app, const GlobalOptions& global) {
         std::unique_ptr<WorkFarm> farm;
         if (mpi_distributed()) {
             farm = std::make_unique<WorkFarm>([&](const std::string& key) { return run_unit(unit_of(key)); },
-                                              &progress.evaluations, 1);
+                                              &progress.evaluations, 1, 0);
             if (!mpi_root()) {
                 farm->serve();
                 return 0;

@@ -123,7 +123,7 @@ Command add_compare_command(CLI::App& app, const GlobalOptions& global) {
                     const RunKey& k = keys.at(static_cast<std::size_t>(std::stoul(unit)));
                     return run_to_json(c, k, run_compare_one(c, instances, k, &progress)).dump();
                 },
-                &progress.evaluations);
+                &progress.evaluations, 0, 0);
             if (!mpi_root()) {
                 farm->serve();
                 return 0;

@@ -108,9 +108,12 @@ Evaluation evaluate_unit(const Objective& objective, const std::string& unit) {
 }  // namespace
 
 CandidatesOverRanks::CandidatesOverRanks(const Objective& objective)
-    : objective_(objective), farm_([this](const std::string& unit) {
-          return evaluation_bytes(evaluate_unit(objective_, unit));
-      }) {}
+    : objective_(objective),
+      // No queued units: a batch waits for its last candidate, and one queued behind a
+      // running candidate on another rank would make rank 0 wait idle at the batch's end
+      // (measured: the search workload of scripts/mpi_overhead.sh lost 3%).
+      farm_([this](const std::string& unit) { return evaluation_bytes(evaluate_unit(objective_, unit)); }, nullptr, 0,
+            0) {}
 
 std::vector<Evaluation> CandidatesOverRanks::evaluate(
     std::span<const std::vector<double>* const> candidates) {

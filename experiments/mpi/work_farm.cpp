@@ -91,7 +91,7 @@ void send(MPI_Comm comm, int dest, int tag, const std::string& bytes) {
 
 }  // namespace
 
-WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int slots)
+WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int slots, int queued)
     : task_(std::move(task)),
       progress_(progress),
       rank_(mpi_rank()),
@@ -102,10 +102,14 @@ WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int slots)
     MPI_Request r;
     MPI_Comm_idup(MPI_COMM_WORLD, comm, &r);  // the farm's messages never meet another's
     mpi_wait_quietly(r);
-    // Rank 0 learns how many units each rank runs at once.
+    // Rank 0 learns how many units each rank runs at once, and keeps 'queued' more per slot
+    // waiting on the other ranks: a slot that frees takes a queued unit at once instead of
+    // idling while its result travels to rank 0 and a new unit back (each side's polling
+    // adds up to a millisecond; a sweep's unit of 8 droplets takes about ten).
     free_slots_.assign(static_cast<std::size_t>(size_), 0);
     MPI_Igather(&slots_, 1, MPI_INT, free_slots_.data(), 1, MPI_INT, 0, *comm, &r);
     mpi_wait_quietly(r);
+    for (int rank = 1; rank < size_; ++rank) free_slots_[static_cast<std::size_t>(rank)] *= 1 + std::max(0, queued);
     rank_progress_.assign(static_cast<std::size_t>(size_), 0);
     compute_ = std::thread([this] { compute_loop(); });
     if (rank_ == 0) dispatcher_ = std::thread([this] { dispatch_loop(); });
@@ -256,7 +260,7 @@ void WorkFarm::serve() {
 
 #else  // built without MPI: mpi_size() is 1 and no command builds a farm
 
-WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int)
+WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int, int)
     : task_(std::move(task)), progress_(progress) {
     throw std::logic_error("droptort was built without MPI");
 }

@@ -6,7 +6,7 @@
 // has TBB threads; rank 0 alone submits units and receives every result, so it alone writes.
 //
 // Protocol (a communicator of the farm's own): rank 0's dispatcher thread sends TASK(id,
-// bytes) to a rank with a free slot, the rank answers RESULT(id, bytes) or ERROR(id,
+// bytes) to a rank with room (a free slot, or a place in its queue), the rank answers RESULT(id, bytes) or ERROR(id,
 // message); every rank reports its progress counter (PROGRESS) about once a second; STOP
 // ends a rank's service. Waits poll with short sleeps, never spin.
 #include <atomic>
@@ -40,8 +40,12 @@ class WorkFarm {
     // Collective over every rank. 'task' runs one unit (from several threads at once);
     // 'progress' (optional) is this rank's counter that rank 0 sums in remote_progress();
     // 'slots': units a rank runs at once (0: one per TBB thread; 1: units that use every
-    // thread themselves, as a time-budgeted search does).
-    WorkFarm(Task task, const std::atomic<long>* progress = nullptr, int slots = 0);
+    // thread themselves, as a time-budgeted search does). 'queued': units kept waiting on
+    // another rank per slot beside the running one, so that a slot that frees does not idle
+    // while its result travels to rank 0 and a new unit back (1, for many units of
+    // milliseconds: a sweep's media; 0 where a queued unit could wait while another rank idles
+    // at the end: units of seconds, a comparison's runs, or small batches, a search's).
+    WorkFarm(Task task, const std::atomic<long>* progress = nullptr, int slots = 0, int queued = 1);
     ~WorkFarm();  // rank 0: ends every rank's serve()
     WorkFarm(const WorkFarm&) = delete;
     WorkFarm& operator=(const WorkFarm&) = delete;
@@ -84,7 +88,7 @@ class WorkFarm {
     std::condition_variable cv_;  // local slots wait for units, callers for their batch
     std::deque<Job> pending_;
     bool closing_ = false;
-    std::vector<int> free_slots_;          // per rank
+    std::vector<int> free_slots_;          // per rank: units it can take now (slots and queue)
     std::map<std::uint64_t, Job> remote_;  // in flight on other ranks
     std::uint64_t next_id_ = 0;
     std::vector<long> rank_progress_;
