@@ -218,6 +218,15 @@ public:
 
 class Block;
 
+// Lane 'lane' of 'b' takes the droplet simulate_droplet starts at x0 and height y0, and (cx, cy)
+// is its centre of mass (a compact path's first point).
+void load_fresh(DropletBatch& b, int lane, const SimParams& p, double x0, double y0, double& cx, double& cy) {
+    Droplet d = make_droplet(p, x0, y0);
+    compute_forces(p, d);
+    centre_of_mass(d, cx, cy);
+    b.load(lane, d, cx, cy);
+}
+
 // What a pooled run counts (DropletPoolStats), from every thread.
 struct PoolCounters {
     std::atomic<long> splits{0}, cut{0}, lane_steps{0}, droplet_steps{0};
@@ -363,12 +372,8 @@ private:
                 resume(src, lane, *from, rec, touched);
                 return true;
             }
-            const SimParams& p = mr_.p;
-            Droplet d = make_droplet(p, src.x0(k), mr_.y0);
-            compute_forces(p, d);
             double cx, cy;
-            centre_of_mass(d, cx, cy);
-            batch_.load(lane, d, cx, cy);
+            load_fresh(batch_, lane, mr_.p, src.x0(k), mr_.y0, cx, cy);
             if (every_ > 0) lane_path_[lane] = {{0.0, cx, cy}};
             std::memset(touched, 0, stride_);
             if (rec) snapshot(src, lane);
@@ -618,8 +623,6 @@ public:
             MediumRecording& r = *g_.record;
             r.grid = grid;
             r.key = mr.key;
-            r.every = std::max(1, g_.record_every);
-            r.path_every = mr.opt.record_path ? 0 : mr.opt.path_every;
             r.drops.assign(n, DropletRecording{});
             for (std::size_t k = 0; k < n; ++k) r.drops[k].x0 = g_.x0s[k];
         }
@@ -641,11 +644,8 @@ public:
             for (const DropletRecording& c : from->drops)
                 if (std::memcmp(&c.x0, &x0, sizeof(double)) == 0 && !c.steps.empty()) d = &c;
             if (!d) continue;
-            Droplet drop = make_droplet(p, x0, mr.y0);
-            compute_forces(p, drop);
             double cx, cy;
-            centre_of_mass(drop, cx, cy);
-            probe.load(0, drop, cx, cy);
+            load_fresh(probe, 0, p, x0, mr.y0, cx, cy);
             probe.save_lane(0, fresh.data());
             if (std::memcmp(fresh.data(), d->state.data(), size * sizeof(double)) != 0) continue;
             resume_[k] = {d, resume_step(*d, changed)};

@@ -1,5 +1,6 @@
 #include "core/droplet_batch.hpp"
 
+#include <array>
 #include <cmath>
 #include <new>
 
@@ -14,6 +15,12 @@ constexpr int kLaneArrays = 16;
 // A saved lane (DropletBatch::save_lane): the point arrays, then the measurements sx ...
 // clamps (the seen box, live and stop are not state of the droplet).
 constexpr int kSavedLaneScalars = 10;
+
+// Every array a saved lane holds, in its order: the point arrays, then the measurements.
+std::array<double*, kPointArrays + kSavedLaneScalars> saved_arrays(const BatchLanes& v) {
+    return {v.x,  v.y,  v.vx,    v.vy,    v.fx,       v.fy,       v.px,   v.py,    v.d0,           v.half_lmax, v.lmax2,
+            v.sx, v.sy, v.ref_y, v.ref_t, v.area_min, v.area_max, v.path, v.steps, v.since_sample, v.clamps};
+}
 
 }  // namespace
 
@@ -61,23 +68,18 @@ std::size_t DropletBatch::saved_lane_size(int np) {
 
 void DropletBatch::save_lane(int lane, double* out) const {
     const std::size_t L = static_cast<std::size_t>(lanes_), n = static_cast<std::size_t>(np_);
-    const double* const point[kPointArrays] = {v_.x,  v_.y,  v_.vx, v_.vy,        v_.fx,   v_.fy,
-                                               v_.px, v_.py, v_.d0, v_.half_lmax, v_.lmax2};
-    for (const double* a : point)
-        for (std::size_t i = 0; i < n; ++i) *out++ = a[i * L + static_cast<std::size_t>(lane)];
-    for (const double* a : {v_.sx, v_.sy, v_.ref_y, v_.ref_t, v_.area_min, v_.area_max, v_.path, v_.steps,
-                            v_.since_sample, v_.clamps})
-        *out++ = a[lane];
+    const auto arrays = saved_arrays(v_);
+    for (int a = 0; a < kPointArrays; ++a)
+        for (std::size_t i = 0; i < n; ++i) *out++ = arrays[a][i * L + static_cast<std::size_t>(lane)];
+    for (int a = kPointArrays; a < kPointArrays + kSavedLaneScalars; ++a) *out++ = arrays[a][lane];
 }
 
 void DropletBatch::restore_lane(int lane, const double* in) {
     const std::size_t L = static_cast<std::size_t>(lanes_), n = static_cast<std::size_t>(np_);
-    double* const point[kPointArrays] = {v_.x, v_.y, v_.vx, v_.vy, v_.fx, v_.fy, v_.px, v_.py, v_.d0, v_.half_lmax, v_.lmax2};
-    for (double* a : point)
-        for (std::size_t i = 0; i < n; ++i) a[i * L + static_cast<std::size_t>(lane)] = *in++;
-    for (double* a : {v_.sx, v_.sy, v_.ref_y, v_.ref_t, v_.area_min, v_.area_max, v_.path, v_.steps,
-                      v_.since_sample, v_.clamps})
-        a[lane] = *in++;
+    const auto arrays = saved_arrays(v_);
+    for (int a = 0; a < kPointArrays; ++a)
+        for (std::size_t i = 0; i < n; ++i) arrays[a][i * L + static_cast<std::size_t>(lane)] = *in++;
+    for (int a = kPointArrays; a < kPointArrays + kSavedLaneScalars; ++a) arrays[a][lane] = *in++;
     reset_seen(lane);
     v_.live[lane] = 1.0;
     v_.stop[lane] = 0.0;

@@ -8,7 +8,7 @@
 /// The rule, and why it is exact. The kernel resolves a point's collisions against the
 /// candidate list of one grid cell, the cell of the point's position before its collisions
 /// (GrainGrid::begin); nothing else of the grains enters a step. A recording keeps, every
-/// `every` steps of a droplet, its whole state (a snapshot) and the box of those positions
+/// DropletGroup::record_every steps of a droplet, its whole state (a snapshot) and the box of those positions
 /// over the steps since the previous snapshot. Take a child medium whose grid has the same
 /// geometry, the same parameters and start height: where a cell's list is the same in both
 /// (the same entries, bit for bit, in the same order), a point in it computes the same bits.
@@ -33,7 +33,7 @@ namespace droptort {
 /// One droplet's recording.
 struct DropletRecording {
     double x0 = 0.0;  ///< its start
-    /// Snapshot j is the droplet after steps[j] = j * every steps: state (DropletBatch's saved
+    /// Snapshot j is the droplet after steps[j] = j * record_every steps: state (DropletBatch's saved
     /// lane), touched (its touched-grain flags), path_points (its compact path's length), and
     /// box (x0, x1, y0, y1: the positions before collisions over steps (steps[j-1], steps[j]];
     /// empty for j = 0).
@@ -51,9 +51,9 @@ struct DropletRecording {
 /// A medium's recorded droplets, and what a resumed droplet must share with it.
 struct MediumRecording {
     GrainGrid grid;            ///< the medium's broadphase: the cells a child compares
-    std::vector<double> key;   ///< the parameters and geometry (compatible() compares them)
-    int every = 0;             ///< steps between snapshots
-    int path_every = 0;        ///< the compact path's interval it recorded (0: none)
+    /// The parameters, options and geometry a resumed droplet must share with it, the
+    /// compact path's interval among them (compared before resuming)
+    std::vector<double> key;
     std::vector<DropletRecording> drops;  ///< in any order; one per start x0
 };
 
