@@ -107,6 +107,18 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
                 OUTPUT_VARIABLE DROPTORT_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT DROPTORT_GIT_HASH)
   set(DROPTORT_GIT_HASH "unknown")
+else()
+  # A commit moves HEAD's ref, not HEAD itself: both make the build configure again, so an
+  # incremental build never writes a stale hash into its provenance.
+  execute_process(COMMAND git rev-parse --symbolic-full-name HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE droptort_git_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  foreach(name HEAD packed-refs ${droptort_git_ref})
+    execute_process(COMMAND git rev-parse --path-format=absolute --git-path ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE droptort_git_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(droptort_git_file AND EXISTS "${droptort_git_file}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${droptort_git_file}")
+    endif()
+  endforeach()
 endif()
 
 add_subdirectory(core)
