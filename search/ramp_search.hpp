@@ -46,7 +46,8 @@ namespace droptort {
 struct RampSearchSettings {
     int max_ramps = 3;      // ramps per sampled layout: 1 ... max_ramps (uniform)
     long samples = 3000;    // phase 1 evaluations
-    int elites = 12;        // samples refined in phase 2 (3 000 + 12 x 1 500: ten minutes on 2 cores)
+    int elites = 12;        // samples refined in phase 2 (3 000 + 12 x 1 500 = 21 000: 400-480 s on 2 cores
+                            // for results/search's objective, results/search-rerun)
     long refine = 1500;     // phase 2 evaluations per elite
     double step = 0.05;     // phase 2 move, as a fraction of each parameter's box width
     int patience = 4;       // iterations without improvement before the step halves
