@@ -71,8 +71,16 @@ struct PrefilterGrains {
     }
 };
 
-// How far (in units of R0) a droplet's points may move before its lane's list is rebuilt.
-constexpr double kNeighbourMargin = 0.4;
+// How far a droplet's points may move before its lane's list is rebuilt: R0, but at most 0.9
+// of the largest grain radius, beyond which a list of small grains grows faster than the
+// rebuilds it saves. Any margin gives the same bits. Against the earlier 0.4 R0 (AVX-512, 32
+// lanes, droptort_bench's BM_batch, 3 alternating rounds): 0.95 of the time per point-step at
+// 45 grains (r = 0.05: the margin is R0) on 1 and 2 threads, 1.00 at 284 (r = 0.02: 0.6 R0);
+// 1.3 R0 was no faster at 45 and 1.03 at 284.
+double neighbour_margin(const Medium& m, const SimParams& p) {
+    const double r = m.max_radius();
+    return r > 0.0 ? std::min(p.R0, 0.9 * r) : p.R0;
+}
 
 // Every lane's list empty and its box empty, so its first step rebuilds it.
 void init_neighbour_lists(BatchLanes& v) {
@@ -158,7 +166,7 @@ struct MediumRun {
         c.g_reach_max = pg.reach_max;
         c.nb_eps = pg.eps;
         c.nb_bound = pg.bound;
-        c.nb_margin = kNeighbourMargin * p.R0;
+        c.nb_margin = neighbour_margin(m, p);
         // What a droplet's bits depend on besides its start and the cells' lists (a recording's
         // key, MediumRecording::key): the parameters as the kernel uses them, the grid's
         // geometry, the start height, the grain count and what is recorded of a result.
