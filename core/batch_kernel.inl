@@ -34,8 +34,14 @@
 // step at 45 grains and over 40% at 284. They take about 1.6 times the divider's own time
 // (a sqrt and a division per spring and lane, the passes a serial chain per lane); what
 // keeps them from it is the instruction count per vector and spring (about 54), not memory
-// (the same speed with 16 lanes, whose arrays fit in L1). Collisions come next: at 284 grains about 30% of point-steps start inside a grain and
-// take the scalar resolve, whose scalar sqrt and two divisions are about half its cost.
+// (the same speed with 16 lanes, whose arrays fit in L1). Collisions come next: at 284 grains
+// about 30% of point-steps start inside a grain and take the scalar resolve, whose scalar sqrt
+// and two divisions are about half its cost. On AVX-512 (an AMD EPYC with it, 32 lanes, one
+// thread, BM_batch, rdtsc around the step, the collisions and the scalar resolutions; the
+// timers' own cost, about 5% of a step, included) the collisions take 41% of a step at 45
+// grains and 61% at 284, the scalar resolutions 25% and 45%, for 5.4% and 27.7% of the
+// point-lanes flagged: 20 to 45 ns per flagged lane, far more than its arithmetic, so
+// mispredicted branches (which lanes, which candidates, which way) are the likely rest.
 // What changed for speed, each bit-identical by the rules above:
 // - pick instead of ?: on stored values: AVX2 had turned the constraint and spring loops'
 //   selects into masked stores, which held the constraint passes at a quarter of the
