@@ -28,7 +28,8 @@ Evaluator::Evaluator(const Objective& objective, Budget budget, double wall_offs
       t0_(std::chrono::steady_clock::now()),
       wall_offset_(wall_offset),
       cpu0_(process_cpu_seconds()),
-      cpu_offset_(cpu_offset) {}
+      cpu_offset_(cpu_offset),
+      stamped_cpu_(cpu_offset) {}
 
 double Evaluator::elapsed() const {
     return wall_offset_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
@@ -38,7 +39,7 @@ double Evaluator::elapsed_cpu() const { return cpu_offset_ + (process_cpu_second
 
 bool Evaluator::over_time() const {
     return (budget_.max_seconds > 0.0 && elapsed() >= budget_.max_seconds) ||
-           (budget_.max_cpu_seconds > 0.0 && elapsed_cpu() >= budget_.max_cpu_seconds);
+           (budget_.max_cpu_seconds > 0.0 && stamped_cpu_ >= budget_.max_cpu_seconds);
 }
 
 bool Evaluator::stopped() const { return !stop_reason().empty(); }
@@ -70,6 +71,7 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     c.wall_offset_ = wall_offset_;
     c.cpu0_ = cpu0_;
     c.cpu_offset_ = cpu_offset_;
+    c.stamped_cpu_ = stamped_cpu_;
     c.stream_ = stream;
     std::vector<EvalRecord> mine;
     for (const EvalRecord& r : child_replay_)
@@ -113,6 +115,7 @@ void Evaluator::absorb(Evaluator& c) {
     }
     c.spilled_.reset();
     c.spilled_count_ = 0;
+    stamped_cpu_ = std::max(stamped_cpu_, c.stamped_cpu_);  // the run's CPU clock goes on from its children's
 }
 
 void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
@@ -218,6 +221,7 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         });
     }
     const double wall = elapsed(), cpu = elapsed_cpu();
+    stamped_cpu_ = cpu;
     for (std::size_t i = 0; i < n; ++i) {
         const Evaluation& e = served[i] ? served[i]->e : fresh[i];
         account(batch[i], e, hashes[i], served[i] ? served[i]->wall : wall, served[i] ? served[i]->cpu : cpu,
