@@ -56,7 +56,7 @@
 // with vector arithmetic (the copying in and out costs more than the scalar divisions).
 // Nor, without copying, in place in the lanes: a point in exactly one entry of its lane's
 // list, pushed out to where it is in no other, resolved with resolve_point's expressions for
-// a block's 8 lanes at once (provably what resolve_point does there), took 92% of the scalar
+// a block's 8 lanes at once (provably what resolve_point does there), took 96% of the scalar
 // resolutions at 284 grains, yet ran 9.8 -> 12.9 ns per point-step at 45 grains and 14.3 ->
 // 19.9 at 284 (AVX-512, 32 lanes, one thread) even as a pass of its own after the prefilter,
 // and slower still inside the point loop: with about two candidates per block of 8, the
