@@ -8,8 +8,8 @@
 /// The rule, and why it is exact. The kernel resolves a point's collisions against the
 /// candidate list of one grid cell, the cell of the point's position before its collisions
 /// (GrainGrid::begin); nothing else of the grains enters a step. A recording keeps, every
-/// DropletGroup::record_every steps of a droplet, its whole state (a snapshot) and the box of those positions
-/// over the steps since the previous snapshot. Take a child medium whose grid has the same
+/// DropletGroup::record_every steps of a droplet, its whole state (a snapshot) and the box of
+/// those positions over the steps since the previous snapshot. Take a child medium whose grid has the same
 /// geometry, the same parameters and start height: where a cell's list is the same in both
 /// (the same entries, bit for bit, in the same order), a point in it computes the same bits.
 /// So if no cell that a box overlaps lists differently in the two media, the child's droplet
@@ -33,10 +33,10 @@ namespace droptort {
 /// One droplet's recording.
 struct DropletRecording {
     double x0 = 0.0;  ///< its start
-    /// Snapshot j is the droplet after steps[j] = j * record_every steps: state (DropletBatch's saved
-    /// lane), touched (its touched-grain flags), path_points (its compact path's length), and
-    /// box (x0, x1, y0, y1: the positions before collisions over steps (steps[j-1], steps[j]];
-    /// empty for j = 0).
+    /// Snapshot j is the droplet after steps[j] = j * record_every steps: state (DropletBatch's
+    /// saved lane), touched (its touched-grain flags), path_points (its compact path's length),
+    /// and box (x0, x1, y0, y1: the positions before collisions over steps (steps[j-1],
+    /// steps[j]]; empty for j = 0).
     std::vector<long> steps;
     std::vector<double> state;           ///< snapshots' states, saved_lane_size doubles each
     std::vector<std::uint8_t> touched;   ///< snapshots' touched flags, one byte per grain each

@@ -6,8 +6,8 @@
 // has TBB threads; rank 0 alone submits units and receives every result, so it alone writes.
 //
 // Protocol (a communicator of the farm's own): rank 0's dispatcher thread sends TASK(id,
-// bytes) to a rank with room (a free slot, or a place in its queue), the rank answers RESULT(id, bytes) or ERROR(id,
-// message); every rank reports its progress counter (PROGRESS) about once a second; STOP
+// bytes) to a rank with room (a free slot, or a place in its queue), the rank answers
+// RESULT(id, bytes) or ERROR(id, message); every rank reports its progress counter (PROGRESS) about once a second; STOP
 // ends a rank's service. Waits poll with short sleeps, never spin.
 #include <atomic>
 #include <condition_variable>
@@ -44,8 +44,9 @@ class WorkFarm {
     // another rank per slot beside the running one, so that a slot that frees does not idle
     // while its result travels to rank 0 and a new unit back (1, for many units of
     // milliseconds: a sweep's media; 0 where a queued unit could wait while another rank idles
-    // at the end: units of seconds, a comparison's runs, or small batches, a search's).
-    WorkFarm(Task task, const std::atomic<long>* progress = nullptr, int slots = 0, int queued = 1);
+    // at the end: units of seconds, a comparison's runs, or small batches, a search's). Every
+    // caller says which: neither is right by default.
+    WorkFarm(Task task, const std::atomic<long>* progress, int slots, int queued);
     ~WorkFarm();  // rank 0: ends every rank's serve()
     WorkFarm(const WorkFarm&) = delete;
     WorkFarm& operator=(const WorkFarm&) = delete;

@@ -233,7 +233,8 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         std::unique_ptr<WorkFarm> farm;
         if (mpi_distributed()) {
             farm = std::make_unique<WorkFarm>(
-                [&](const std::string& unit) { return outcome_to_json(run_task(std::stoi(unit))).dump(); });
+                [&](const std::string& unit) { return outcome_to_json(run_task(std::stoi(unit))).dump(); }, nullptr,
+                0, 1);
             if (!mpi_root()) {
                 farm->serve();
                 return 0;
