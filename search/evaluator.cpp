@@ -189,11 +189,19 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
             at.push_back(i);
         }
     if (farm_) {
-        EvaluationShortcuts remote = sc;
-        remote.path_every = 0;  // a farm records no paths
-        std::vector<Evaluation> done = todo.empty() ? std::vector<Evaluation>{} : farm_->evaluate(todo, remote);
+        // The farm's ranks keep their own recordings of the layout moved (a farm cannot see
+        // this process's); the candidates' paths come back with their evaluations.
+        const std::vector<double>* moved = moves_ && savings_.resumed ? &parent_.x : nullptr;
+        std::vector<FarmEvaluation> done =
+            todo.empty() ? std::vector<FarmEvaluation>{} : farm_->evaluate(todo, sc, moved);
         if (done.size() != todo.size()) throw std::runtime_error("the candidate farm returned a wrong number of evaluations");
-        for (std::size_t j = 0; j < at.size(); ++j) fresh[at[j]] = std::move(done[j]);
+        for (std::size_t j = 0; j < at.size(); ++j) {
+            resumed_steps_ += done[j].resumed_steps;
+            if (sc.path_every > 0 && !done[j].paths.empty())
+                recorded_.push_back({at[j], batch[at[j]], done[j].e.steps, std::move(done[j].paths)});
+            fresh[at[j]] = std::move(done[j].e);
+        }
+        recorded_every_ = sc.path_every;
     } else if (pooled) {
         std::vector<std::vector<std::vector<PathPoint>>> paths;
         BatchRecordings droplets;

@@ -135,7 +135,8 @@ public:
     /// recorded ones where their grains leave them unchanged (core/droplet_recording.hpp): the
     /// same evaluations bit for bit, fewer steps. x's recording is found among the last
     /// batch's candidates or is the one declared before; without one the next batch runs
-    /// afresh (and is recorded). Not with a farm (its ranks keep no recordings).
+    /// afresh (and is recorded). With a farm, its ranks resume from their own recordings of x
+    /// (CandidateFarm::evaluate).
     void moves_of(const std::vector<double>& x);
     /// Ends the declaration (and drops the recordings).
     void end_moves();

@@ -264,6 +264,10 @@ class MpiSearch : public MpiCli {
         // from two threads at once.
         write("ls.json", R"({"optimizer": "local-search", "optimizer_settings": {"batch": 3},
                              "objective": {"kind": "robust", "starts": 3, "inlet_starts": 0}, "robustness": {"starts": 4}})");
+        // 8 starts: fewer than kBatchMinStarts (4) run on the scalar kernel, which records
+        // nothing to resume from.
+        write("pg.json", R"({"optimizer": "path-guided", "optimizer_settings": {"batch": 4},
+                             "objective": {"kind": "robust", "starts": 8, "inlet_starts": 0}, "robustness": {"starts": 4}})");
         write("ms.json", R"({"optimizer": "nlopt:LN_SBPLX", "optimizer_settings": {"starts": 2},
                              "objective": {"kind": "single"}, "robustness": {"starts": 4}})");
     }
@@ -289,6 +293,19 @@ TEST_F(MpiSearch, TwoAndThreeRanksGiveTheSearchOfOneProcess) {
     const CliRun two = run_mpi(2, search("ms.json", "ms2", 40));
     ASSERT_EQ(two.code, 0) << two.err;
     expect_same("ms2", "ms1");
+}
+
+// Path-guided moves over ranks: each rank resumes the moved layout's droplets from its own
+// recording of it (simulated once more where another rank evaluated it), and the candidates'
+// paths come back with their evaluations, for the moves that follow.
+TEST_F(MpiSearch, RanksResumeTheDropletsOfPathGuidedMovesAndGiveTheSearchOfOneProcess) {
+    ASSERT_EQ(run(search("pg.json", "one", 24)).code, 0);
+    std::string args = search("pg.json", "two", 24);
+    args.erase(args.find("--quiet "), 8);  // for the line that counts the steps resumed
+    const CliRun two = run_mpi(2, "--threads 1 " + args);
+    ASSERT_EQ(two.code, 0) << two.err;
+    expect_same("two", "one");
+    EXPECT_NE(two.err.find("resumed droplets left"), std::string::npos) << two.err;
 }
 
 TEST_F(MpiSearch, CheckpointOfThreeRanksResumesWithTwo) {

@@ -109,6 +109,8 @@ WorkFarm::WorkFarm(Task task, const std::atomic<long>* progress, int slots, int 
     free_slots_.assign(static_cast<std::size_t>(size_), 0);
     MPI_Igather(&slots_, 1, MPI_INT, free_slots_.data(), 1, MPI_INT, 0, *comm, &r);
     mpi_wait_quietly(r);
+    total_slots_ = 0;
+    for (int n : free_slots_) total_slots_ += n;
     for (int rank = 1; rank < size_; ++rank) free_slots_[static_cast<std::size_t>(rank)] *= 1 + std::max(0, queued);
     rank_progress_.assign(static_cast<std::size_t>(size_), 0);
     compute_ = std::thread([this] { compute_loop(); });

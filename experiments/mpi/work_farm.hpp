@@ -62,6 +62,9 @@ class WorkFarm {
     void run(const std::vector<std::string>& units, const Done& done,
              const std::function<bool()>& stop = {});
 
+    // Rank 0: the units every rank runs at once, summed (its queues aside).
+    int slots() const { return total_slots_; }
+
     long remote_progress() const {
         return remote_progress_.load();
     }  // other ranks' counters, summed
@@ -82,7 +85,7 @@ class WorkFarm {
 
     Task task_;
     const std::atomic<long>* progress_;
-    int rank_ = 0, size_ = 1, slots_ = 1;
+    int rank_ = 0, size_ = 1, slots_ = 1, total_slots_ = 1;
     void* comm_ = nullptr;  // MPI_Comm, kept opaque so this header does not need mpi.h
 
     mutable std::mutex mu_;

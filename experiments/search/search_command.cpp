@@ -278,6 +278,9 @@ Command add_search_command(CLI::App& app, const GlobalOptions& global) {
         progress_thread.join();
         if (ranks) {
             report_traffic(ranks->traffic(), global.quiet, "search");
+            if (!global.quiet && ranks->resumed_steps() > 0)
+                std::fprintf(stderr, "search: MPI: resumed droplets left %ld steps unsimulated\n",
+                             ranks->resumed_steps());
             ranks.reset();  // the other ranks are done
         }
         signal(SIGINT, SIG_DFL);
