@@ -29,6 +29,7 @@ Evaluator::Evaluator(const Objective& objective, Budget budget, double wall_offs
       wall_offset_(wall_offset),
       cpu0_(process_cpu_seconds()),
       cpu_offset_(cpu_offset),
+      stamped_wall_(wall_offset),
       stamped_cpu_(cpu_offset) {}
 
 double Evaluator::elapsed() const {
@@ -38,7 +39,7 @@ double Evaluator::elapsed() const {
 double Evaluator::elapsed_cpu() const { return cpu_offset_ + (process_cpu_seconds() - cpu0_); }
 
 bool Evaluator::over_time() const {
-    return (budget_.max_seconds > 0.0 && elapsed() >= budget_.max_seconds) ||
+    return (budget_.max_seconds > 0.0 && stamped_wall_ >= budget_.max_seconds) ||
            (budget_.max_cpu_seconds > 0.0 && stamped_cpu_ >= budget_.max_cpu_seconds);
 }
 
@@ -71,6 +72,7 @@ Evaluator Evaluator::child(int stream, long max_evaluations) const {
     c.wall_offset_ = wall_offset_;
     c.cpu0_ = cpu0_;
     c.cpu_offset_ = cpu_offset_;
+    c.stamped_wall_ = stamped_wall_;
     c.stamped_cpu_ = stamped_cpu_;
     c.stream_ = stream;
     std::vector<EvalRecord> mine;
@@ -115,7 +117,9 @@ void Evaluator::absorb(Evaluator& c) {
     }
     c.spilled_.reset();
     c.spilled_count_ = 0;
-    stamped_cpu_ = std::max(stamped_cpu_, c.stamped_cpu_);  // the run's CPU clock goes on from its children's
+    // The run's clocks go on from its children's.
+    stamped_wall_ = std::max(stamped_wall_, c.stamped_wall_);
+    stamped_cpu_ = std::max(stamped_cpu_, c.stamped_cpu_);
 }
 
 void Evaluator::account(const std::vector<double>& x, const Evaluation& e, std::uint64_t hash, double wall,
@@ -229,6 +233,7 @@ std::vector<std::optional<Evaluation>> Evaluator::evaluate(const std::vector<std
         });
     }
     const double wall = elapsed(), cpu = elapsed_cpu();
+    stamped_wall_ = wall;
     stamped_cpu_ = cpu;
     for (std::size_t i = 0; i < n; ++i) {
         const Evaluation& e = served[i] ? served[i]->e : fresh[i];

@@ -181,8 +181,10 @@ private:
     double wall_offset_;
     double cpu0_;  ///< process_cpu_seconds() at t0_
     double cpu_offset_;
-    /// elapsed_cpu() as stamped on the last batch's records: the CPU budget's clock, so that a
-    /// search stops on CPU time only once a saved record shows the budget spent.
+    /// elapsed() and elapsed_cpu() as stamped on the last batch's records: the time budgets'
+    /// clocks, so that a search stops on time only once a saved record shows the budget spent
+    /// (and a resume of it, replaying that record, stops there too).
+    double stamped_wall_;
     double stamped_cpu_;
     int stream_ = 0;
     long count_ = 0;

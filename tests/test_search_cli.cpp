@@ -99,11 +99,24 @@ TEST_F(SearchCli, BestJsonWithInletStartsReplaysBitForBit) {
     EXPECT_EQ(best("g")["objective"]["settings"]["inlet_offsets"].size(), 1u);
 }
 
-TEST_F(SearchCli, TimeBudgetStillWritesTheBest) {
-    const CliRun r = run(search("t", "--objective single --evaluations 100000000 --time 1"));
+TEST_F(SearchCli, TimeBudgetStillWritesTheBestAndAResumeStopsWhereItStopped) {
+    const CliRun r = run(search("t", "--objective single --evaluations 100000000 --time 1 --held-out-starts 2"));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(best("t")["stop_reason"], "time");
-    EXPECT_GT(best("t")["evaluations"].get<long>(), 1);
+    const long n = best("t")["evaluations"].get<long>();
+    EXPECT_GT(n, 1);
+    // The budget is checked against the wall seconds stamped on the records: the last one
+    // shows it spent, so the same budget resumed replays them and evaluates nothing more.
+    double last = 0.0;
+    std::istringstream lines(slurp(path("t/checkpoint.jsonl")));
+    for (std::string line; std::getline(lines, line);) {
+        const json j = json::parse(line);
+        if (!j.contains("schema")) last = j.at("w").get<double>();
+    }
+    EXPECT_GE(last, 1.0);
+    ASSERT_EQ(run("search --quiet --out " + path("t") + " --resume").code, 0) << slurp(path("stderr"));
+    EXPECT_EQ(best("t")["evaluations"].get<long>(), n);
+    EXPECT_EQ(best("t")["stop_reason"], "time");
 }
 
 TEST_F(SearchCli, TimeAloneIsAWallTimeBudgetWithoutAnEvaluationLimit) {
