@@ -80,7 +80,8 @@ void put_result(std::string& s, const FarmEvaluation& f) {
     put(s, static_cast<std::int64_t>(f.resumed_steps));
     put(s, static_cast<std::uint32_t>(f.paths.size()));
     static_assert(sizeof(PathPoint) == 3 * sizeof(double));
-    for (const std::vector<PathPoint>& p : f.paths) put_doubles(s, &p.data()->t, 3 * p.size());
+    for (const std::vector<PathPoint>& p : f.paths)
+        put_doubles(s, reinterpret_cast<const double*>(p.data()), 3 * p.size());
 }
 
 FarmEvaluation get_result(Reader& r) {

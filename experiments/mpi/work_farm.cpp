@@ -85,8 +85,18 @@ bool receive(MPI_Comm comm, std::string& bytes, int& source, int& tag) {
     return true;
 }
 
+// A blocking MPI_Send spins in OpenMPI's progress loop until the message is out, which can
+// wait for the receiver's next poll (up to 1 ms): measured, 0.56 ms of CPU per result a
+// sweep's rank sent, 7% of a core. An MPI_Isend waited on with short sleeps costs none of it.
 void send(MPI_Comm comm, int dest, int tag, const std::string& bytes) {
-    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, comm);
+    MPI_Request r;
+    MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, comm, &r);
+    for (IdleBackoff backoff;;) {
+        int done = 0;
+        MPI_Test(&r, &done, MPI_STATUS_IGNORE);
+        if (done) return;
+        backoff.idle();
+    }
 }
 
 }  // namespace
