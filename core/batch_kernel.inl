@@ -34,7 +34,10 @@
 // step at 45 grains and over 40% at 284. They take about 1.6 times the divider's own time
 // (a sqrt and a division per spring and lane, the passes a serial chain per lane); what
 // keeps them from it is the instruction count per vector and spring (about 54), not memory
-// (the same speed with 16 lanes, whose arrays fit in L1). Collisions come next: at 284 grains
+// (the same speed with 16 lanes, whose arrays fit in L1). Nor can they skip the divider where
+// a spring is slack: it is stretched past lmax (over) in 92% of spring-lanes, and in 99.2% of
+// blocks of 8 at least one lane is (BM_batch at 45 and 284 grains, every pass alike; counted
+// with temporary instrumentation). Collisions come next: at 284 grains
 // about 30% of point-steps start inside a grain and take the scalar resolve, whose scalar sqrt
 // and two divisions are about half its cost. On AVX-512 (an AMD EPYC with it, 32 lanes, one
 // thread, BM_batch, rdtsc around the step, the collisions and the scalar resolutions; the
