@@ -1,8 +1,8 @@
 #pragma once
 // Work units handed out to MPI ranks as they become free (units differ in cost by 10x or
-// more, so a fixed split would leave ranks idle). A unit is bytes in, bytes out: the sweep's
-// medium index -> its outcome line, a comparison's run id -> its checkpoint line, a search
-// candidate -> its Evaluation. Every rank, rank 0 included, runs as many units at once as it
+// more, so a fixed split would leave ranks idle). A unit is bytes in, bytes out: a sweep's
+// media indices -> their outcome lines, a comparison's run id -> its checkpoint line, a
+// search's candidates -> their evaluations. Every rank, rank 0 included, runs as many units at once as it
 // has TBB threads; rank 0 alone submits units and receives every result, so it alone writes.
 //
 // Protocol (a communicator of the farm's own): rank 0's dispatcher thread sends TASK(id,

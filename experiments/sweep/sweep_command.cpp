@@ -229,12 +229,20 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
             const int v = t / (np * c.media), i = t / c.media % np;
             return run_medium(c, v, i, t % c.media, s0[static_cast<std::size_t>(v)]);
         };
-        // MPI: a unit is a medium's task number, its result the checkpoint line.
+        // MPI: a unit is kMediaPerUnit media's task numbers, its result their checkpoint lines.
+        // Two, not one: every message costs both sides polling wake-ups, and a unit of one
+        // medium of 8 droplets is about 10 ms.
+        constexpr std::size_t kMediaPerUnit = 2;
         std::unique_ptr<WorkFarm> farm;
         if (mpi_distributed()) {
             farm = std::make_unique<WorkFarm>(
-                [&](const std::string& unit) { return outcome_to_json(run_task(std::stoi(unit))).dump(); }, nullptr,
-                0, 1);
+                [&](const std::string& unit) {
+                    std::istringstream in(unit);
+                    std::string lines;
+                    for (int t; in >> t;) lines += outcome_to_json(run_task(t)).dump() + "\n";
+                    return lines;
+                },
+                nullptr, 0, 1);
             if (!mpi_root()) {
                 farm->serve();
                 return 0;
@@ -282,11 +290,15 @@ Command add_sweep_command(CLI::App& app, const GlobalOptions& global) {
         };
         if (farm) {
             std::vector<std::string> units;
-            for (int t : todo) units.push_back(std::to_string(t));
+            for (std::size_t k = 0; k < todo.size(); ++k)
+                if (k % kMediaPerUnit == 0) units.push_back(std::to_string(todo[k]));
+                else units.back() += " " + std::to_string(todo[k]);
             farm->run(
                 units,
                 [&](std::size_t, std::string result) {
-                    record(outcome_from_json(nlohmann::json::parse(result), "a rank's medium"), result);
+                    std::istringstream in(result);
+                    for (std::string json_line; std::getline(in, json_line);)
+                        record(outcome_from_json(nlohmann::json::parse(json_line), "a rank's medium"), json_line);
                 },
                 [&] { return g_interrupted.load(); });
             report_traffic(farm->traffic(), global.quiet, "sweep");
