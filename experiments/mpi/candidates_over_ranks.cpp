@@ -153,7 +153,6 @@ std::shared_ptr<const MediumRecording> RankRecordings::of(const Objective& objec
     std::vector<std::vector<std::vector<PathPoint>>> paths;
     const std::vector<double>* one[] = {&x};
     objective.evaluate_batch(one, shortcuts, shortcuts.path_every > 0 ? &paths : nullptr, &rec);
-    ++made_;
     std::shared_ptr<const MediumRecording> r = rec.recorded.empty() ? nullptr : rec.recorded.front();
     if (r) keep(x, r);
     std::lock_guard<std::mutex> lk(mu_);

@@ -1,7 +1,8 @@
 #pragma once
 // A search's batches over MPI ranks: every rank builds the same objective from the same
-// config; rank 0's evaluator hands each candidate layout to the farm, whichever rank is free
-// simulates it, and its Evaluation comes back bit for bit (doubles travel as bytes).
+// config; rank 0's evaluator hands each batch to the farm as one unit of consecutive candidates
+// per slot, whichever rank is free simulates a unit, and its Evaluations come back bit for bit
+// (doubles travel as bytes).
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -24,11 +25,10 @@ class RankRecordings {
   public:
     explicit RankRecordings(std::size_t kept) : kept_(kept) {}
     // The recording of layout x (simulated with 'shortcuts' if this rank has none; null when
-    // its droplets were not all recorded). Thread-safe: one thread simulates, the others wait.
+    // none of its droplets was recorded). Thread-safe: one thread simulates, the others wait.
     std::shared_ptr<const MediumRecording> of(const Objective& objective, const std::vector<double>& x,
                                               const EvaluationShortcuts& shortcuts);
     void keep(const std::vector<double>& x, std::shared_ptr<const MediumRecording> r);
-    long made() const { return made_.load(); }  // layouts moved that this rank simulated again
 
   private:
     std::shared_ptr<const MediumRecording> find(const std::vector<double>& x);  // with mu_ held
@@ -40,7 +40,6 @@ class RankRecordings {
     std::mutex make_mu_, mu_;
     std::vector<Kept> list_;  // most recently used first
     std::shared_ptr<const MediumRecording> last_;  // the last layout moved
-    std::atomic<long> made_{0};
 };
 
 class CandidatesOverRanks : public CandidateFarm {
