@@ -23,6 +23,10 @@ std::uint64_t hash_candidate(std::span<const double> x) {
     return h;
 }
 
+bool same_candidate(std::span<const double> a, std::span<const double> b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
 namespace {
 
 // JSON of one field's value, and its strict reading.

@@ -29,6 +29,9 @@ struct EvalRecord {
 };
 
 std::uint64_t hash_candidate(std::span<const double> x);
+/// The same coordinates, bit for bit (so -0.0 is not 0.0 and a NaN matches only itself): the
+/// identity hash_candidate hashes.
+bool same_candidate(std::span<const double> a, std::span<const double> b);
 
 /// The checkpoint line (doubles that are not finite as null) and its strict inverse.
 nlohmann::json record_to_json(const EvalRecord& r);

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <ctime>
 #include <stdexcept>
 
@@ -253,19 +252,12 @@ EvaluationShortcuts Evaluator::fitness_only(int path_every) {
     return s;
 }
 
-namespace {
-// The same coordinates, bit for bit (so -0.0 is not 0.0 and a NaN matches only itself).
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-}  // namespace
-
 void Evaluator::moves_of(const std::vector<double>& x) {
     moves_ = true;
-    if (parent_.recording && same_bits(parent_.x, x)) return;
+    if (parent_.recording && same_candidate(parent_.x, x)) return;
     parent_ = {x, nullptr};
     for (Droplets& d : batch_droplets_)
-        if (same_bits(d.x, x)) parent_.recording = d.recording;
+        if (same_candidate(d.x, x)) parent_.recording = d.recording;
 }
 
 void Evaluator::end_moves() {
@@ -285,7 +277,7 @@ std::vector<std::vector<PathPoint>> Evaluator::probe_paths(const std::vector<dou
     ++probes_;
     if (every == recorded_every_) {
         for (const Recording& r : recorded_) {
-            if (!same_bits(r.x, x)) continue;
+            if (!same_candidate(r.x, x)) continue;
             ++probes_served_;
             probe_steps_saved_ += r.steps;
             return r.paths;

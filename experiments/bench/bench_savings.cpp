@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -228,9 +227,7 @@ bool same_decisions(const Run& a, const Run& b) {
     if (a.records.size() != b.records.size() || a.best.has_value() != b.best.has_value()) return false;
     for (std::size_t i = 0; i < a.records.size(); ++i)
         if (a.records[i].hash != b.records[i].hash || a.records[i].e.feasible != b.records[i].e.feasible) return false;
-    return !a.best || (a.best->index == b.best->index && a.best->layout.size() == b.best->layout.size() &&
-                       std::memcmp(a.best->layout.data(), b.best->layout.data(),
-                                   a.best->layout.size() * sizeof(double)) == 0 &&
+    return !a.best || (a.best->index == b.best->index && same_candidate(a.best->layout, b.best->layout) &&
                        a.best->e.value == b.best->e.value);
 }
 

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "search/eval_record.hpp"
+
 namespace droptort {
 
 namespace {
@@ -109,11 +111,6 @@ FarmEvaluation get_result(Reader& r) {
     return f;
 }
 
-// The same coordinates, bit for bit (so -0.0 is not 0.0 and a NaN matches only itself).
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-
 // Recordings a rank keeps: the layouts moved of a search (and of a multi-start run's searches
 // at once) and the candidates since. A few megabytes each for the default objective's 32
 // starts; 16 cover a path-guided batch's candidates on one rank and the layouts moved.
@@ -123,7 +120,7 @@ constexpr std::size_t kKeptRecordings = 16;
 
 std::shared_ptr<const MediumRecording> RankRecordings::find(const std::vector<double>& x) {
     for (std::size_t i = 0; i < list_.size(); ++i) {
-        if (!same_bits(list_[i].x, x)) continue;
+        if (!same_candidate(list_[i].x, x)) continue;
         std::rotate(list_.begin(), list_.begin() + static_cast<std::ptrdiff_t>(i),
                     list_.begin() + static_cast<std::ptrdiff_t>(i) + 1);
         return list_.front().r;
