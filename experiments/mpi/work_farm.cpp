@@ -23,21 +23,6 @@ namespace {
 
 enum Tag : int { kTask = 1, kResult = 2, kError = 3, kProgress = 4, kStop = 5 };
 
-// Polling with nothing to do: sleep, and longer the longer nothing happens (20 us doubling
-// to 1 ms), so that a result is picked up soon after a busy moment while an idle farm costs
-// a few hundred wake-ups a second, not a core.
-class IdleBackoff {
-public:
-    void idle() {
-        std::this_thread::sleep_for(wait_);
-        wait_ = std::min(wait_ * 2, std::chrono::microseconds(1000));
-    }
-    void busy() { wait_ = std::chrono::microseconds(20); }
-
-private:
-    std::chrono::microseconds wait_{20};
-};
-
 std::string with_id(std::uint64_t id, const std::string& bytes) {
     std::string m(sizeof id + bytes.size(), '\0');
     std::memcpy(m.data(), &id, sizeof id);
@@ -91,12 +76,7 @@ bool receive(MPI_Comm comm, std::string& bytes, int& source, int& tag) {
 void send(MPI_Comm comm, int dest, int tag, const std::string& bytes) {
     MPI_Request r;
     MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, comm, &r);
-    for (IdleBackoff backoff;;) {
-        int done = 0;
-        MPI_Test(&r, &done, MPI_STATUS_IGNORE);
-        if (done) return;
-        backoff.idle();
-    }
+    mpi_wait_quietly(r);
 }
 
 }  // namespace
