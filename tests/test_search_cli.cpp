@@ -22,6 +22,16 @@ protected:
     std::string search(const std::string& out, const std::string& extra) const {
         return "search --quiet --medium " + path("m.json") + " --out " + path(out) + " " + extra;
     }
+    // One field of every evaluation record in a search's checkpoint, in order (the header aside).
+    std::vector<double> checkpoint_field(const std::string& out, const char* key) const {
+        std::vector<double> v;
+        std::istringstream lines(slurp(path(out + "/checkpoint.jsonl")));
+        for (std::string line; std::getline(lines, line);) {
+            const json j = json::parse(line);
+            if (!j.contains("schema")) v.push_back(j.at(key).get<double>());
+        }
+        return v;
+    }
     // The trace without its wall-clock column.
     std::vector<std::string> trace(const std::string& out) const {
         std::vector<std::string> rows;
@@ -107,13 +117,9 @@ TEST_F(SearchCli, TimeBudgetStillWritesTheBestAndAResumeStopsWhereItStopped) {
     EXPECT_GT(n, 1);
     // The budget is checked against the wall seconds stamped on the records: the last one
     // shows it spent, so the same budget resumed replays them and evaluates nothing more.
-    double last = 0.0;
-    std::istringstream lines(slurp(path("t/checkpoint.jsonl")));
-    for (std::string line; std::getline(lines, line);) {
-        const json j = json::parse(line);
-        if (!j.contains("schema")) last = j.at("w").get<double>();
-    }
-    EXPECT_GE(last, 1.0);
+    const std::vector<double> w = checkpoint_field("t", "w");
+    ASSERT_FALSE(w.empty());
+    EXPECT_GE(w.back(), 1.0);
     ASSERT_EQ(run("search --quiet --out " + path("t") + " --resume").code, 0) << slurp(path("stderr"));
     EXPECT_EQ(best("t")["evaluations"].get<long>(), n);
     EXPECT_EQ(best("t")["stop_reason"], "time");
@@ -156,16 +162,11 @@ TEST_F(SearchCli, CpuTimeBudgetCountsTheProcesssCpuAndAResumeGoesOnFromTheSavedO
     EXPECT_EQ(saved["budget"]["evaluations"].get<long>(), 1000000000L);
     // Each checkpoint line carries the CPU seconds so far, never decreasing, the last one past
     // the budget's second (the batch that crossed it is kept).
-    std::istringstream lines(slurp(path("c/checkpoint.jsonl")));
-    double last = 0.0;
-    for (std::string line; std::getline(lines, line);) {
-        const json j = json::parse(line);
-        if (j.contains("schema")) continue;  // the header line
-        const double c = j.at("c").get<double>();
-        EXPECT_GE(c, last);
-        last = c;
-    }
-    EXPECT_GE(last, 1.0);
+    const std::vector<double> c = checkpoint_field("c", "c");
+    ASSERT_FALSE(c.empty());
+    EXPECT_GE(c.front(), 0.0);
+    for (std::size_t i = 1; i < c.size(); ++i) EXPECT_GE(c[i], c[i - 1]);
+    EXPECT_GE(c.back(), 1.0);
     // Without a CPU budget the config has no cpu_seconds at all (older configs read the same).
     ASSERT_EQ(run(search("e", "--objective single --evaluations 5 --held-out-starts 2")).code, 0);
     EXPECT_FALSE(json::parse(slurp(path("e/config.json")))["budget"].contains("cpu_seconds"));
