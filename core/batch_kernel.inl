@@ -51,7 +51,9 @@
 //   divider's rate (SSE2 had left them scalar);
 // - the per-lane neighbour lists (rebuild_list) instead of a fine-cell prefilter whose lookup
 //   gathered every point's cell and entries lane by lane;
-// - compute_forces' gravity, springs and area in one pass (spring_row).
+// - compute_forces' gravity, springs and area in one pass (spring_row);
+// - the flagged lanes' grid cells in a vector loop (kCellsAtOnce), so that the scalar path of a
+//   flagged lane starts from its cell's candidate range.
 // Tried and slower here: carrying the constraint's shared point in registers over lane
 // blocks of 8 or 16 (a serial chain too short to hide the divider's latency), splitting the
 // passes into a position loop and a velocity loop, 64 lanes, testing a point's candidates
@@ -298,6 +300,27 @@ inline void resolve_lane(const double* __restrict ex, const double* __restrict e
     q = {x, y, xw, vx, vy, px, py};
 }
 
+// GrainGrid::begin's cell for a point at (xw, y) in the frame, the same expressions, or -1
+// where it names none (outside the grid's rows, or no grid).
+inline int grid_cell(double xw, double y, double y_lo, double y_hi, double inv_cell_w, double inv_cell_h,
+                     int nx, int ny) {
+    const double fx = xw * inv_cell_w, fy = (y - y_lo) * inv_cell_h;
+    const int cx = fx > 0.0 ? (fx < nx ? static_cast<int>(fx) : nx - 1) : 0;
+    const int cy = fy > 0.0 ? (fy < ny ? static_cast<int>(fy) : ny - 1) : 0;
+    return ((y >= y_lo) & (y < y_hi) & (nx != 0)) ? cy * nx + cx : -1;
+}
+
+// From how many flagged lanes of a point's row the collisions compute every lane's grid cell in
+// one vector loop rather than each flagged lane's on its scalar path. Time per point-step against
+// the scalar cells (BM_batch, one thread, 3 alternating rounds): AVX-512 (32 lanes) with 1, that
+// is any flagged lane, 0.98 at 45 grains and 0.91 at 284 (with 4, in 2 rounds: 1.00 and 0.91);
+// AVX2 with 4 1.01 and 0.96 (with 1, in 2 rounds: 1.02 and 0.95).
+#ifdef __AVX512F__
+constexpr int kCellsAtOnce = 1;
+#else
+constexpr int kCellsAtOnce = 4;
+#endif
+
 // Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
 // (nothing moves it between tests), so it needs no further work; only the lanes whose point
 // starts inside some grain resolve their GrainGrid candidates in list order, scalar, exactly
@@ -335,6 +358,7 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     double* __restrict out = b.scratch + 7 * L;
     int* __restrict group_k = b.iscratch + kScratchGroupK * L;
     const int* __restrict count = b.iscratch + kScratchCount * L;
+    int* __restrict cell = b.iscratch;  // grid_cell per lane
     std::uint8_t* __restrict touched = b.touched;
     const int* __restrict touched_row = b.touched_row;
     if (c.track_seen) {
@@ -398,22 +422,23 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             left |= (out[l] != 0.0 ? 1u : 0u) << l;
         }
         rebuild |= left;
+        // Enough flagged lanes (kCellsAtOnce): every lane's cell in one vector loop.
+        const bool many = use_grid && __builtin_popcount(hit) >= kCellsAtOnce;
+        if (many) {
+#pragma omp simd
+            for (int l = 0; l < L; ++l)
+                cell[l] = grid_cell(xw[l], y[l], y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
+        }
         while (hit) {
             const int l = __builtin_ctz(hit);
             hit &= hit - 1;
             const double xl = x[l], yl = y[l], xwl = xw[l];
             int e = 0, end = n_entries;  // brute force: every entry
             if (use_grid) {
-                // GrainGrid::begin, the same expressions
-                e = end = 0;
-                if ((yl >= y_lo && yl < y_hi) && gnx != 0) {
-                    const double fx = xwl * inv_cell_w, fy = (yl - y_lo) * inv_cell_h;
-                    const int cx = fx > 0.0 ? (fx < gnx ? static_cast<int>(fx) : gnx - 1) : 0;
-                    const int cy = fy > 0.0 ? (fy < gny ? static_cast<int>(fy) : gny - 1) : 0;
-                    const int cell = cy * gnx + cx;
-                    e = cell_start[cell];
-                    end = cell_start[cell + 1];
-                }
+                const int k = many ? cell[l] : grid_cell(xwl, yl, y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
+                if (k < 0) continue;
+                e = cell_start[k];
+                end = cell_start[k + 1];
             }
             if (e == end) continue;
             LanePoint q{xl, yl, xwl, vx[l], vy[l], 0.0, 0.0};
