@@ -45,6 +45,13 @@
 // grains and 61% at 284, the scalar resolutions 25% and 45%, for 5.4% and 27.7% of the
 // point-lanes flagged: 20 to 45 ns per flagged lane, far more than its arithmetic, so
 // mispredicted branches (which lanes, which candidates, which way) are the likely rest.
+// Since the vector cells (kCellsAtOnce), with rdtsc around every phase (their cost included):
+// at 45 grains constraints 40%, collisions 41% (the scalar resolutions 15%, the list tests 6%,
+// the cells 6%, rebuilding lists 4%), forces 9%, measurements 7%; at 284 grains constraints 31%,
+// collisions 56% (scalar 31%, list tests 10%, cells 4%, rebuilds 3%), forces 7%.
+// Two variants of the scalar resolution measured slower at 284 grains: each cell's candidates
+// in 4-entry groups tested into a bit mask (padded with entries nothing is inside: 12.6 ->
+// 15.9 ns), and an entry's x, y, r2 and r side by side in one array (12.6 -> 13.1 ns).
 // What changed for speed, each bit-identical by the rules above:
 // - pick instead of ?: on stored values: AVX2 had turned the constraint and spring loops'
 //   selects into masked stores, which held the constraint passes at a quarter of the
