@@ -12,8 +12,10 @@
 
 namespace droptort {
 
-// Everything constant during one simulate_droplets call: parameters in the exact form the
-// scalar kernel uses them, and the broadphase as structure-of-arrays copies of the grid.
+// Everything constant during one kernel call and shared by its lanes: parameters in the exact
+// form the scalar kernel uses them, and the geometry of the media's grids. A block's lanes may
+// hold droplets of different media with this geometry; what each reads of its own medium is
+// its BatchMedium.
 struct BatchConstants {
     int np = 0;               // points per ring
     int passes = 0;           // constraint passes
@@ -28,7 +30,6 @@ struct BatchConstants {
     double H = 0.0;           // medium height
     double blowup = 0.0;      // blowup_area pi R0^2
     double stuck_drop = 0.0, stuck_window = 0.0;
-    double max_steps = 0.0;        // lround(max_time / dt), exact as a double
     double sample_interval = 1.0;  // path_sample_interval
     // > 0: return after at most this many steps (1: every step, for a compact path; the step
     // to a lane's next snapshot, for a recording). 0: only when a lane stops.
@@ -42,6 +43,11 @@ struct BatchConstants {
     double W = 1.0, inv_w = 1.0;
     double y_lo = 0.0, y_hi = 0.0, inv_cell_w = 0.0, inv_cell_h = 0.0;
     int nx = 0, ny = 0;
+};
+
+// One medium's broadphase, as a lane's droplet reads it: the grid's candidate lists as
+// structure-of-arrays copies, and the contact prefilter's grains.
+struct BatchMedium {
     const int* cell_start = nullptr;  // nx*ny + 1 offsets (grid) or null (brute force)
     int n_entries = 0;                // grid entries, or every entry for brute force
     const double* ex = nullptr;       // entry centre, radius, radius squared, grain index
@@ -82,6 +88,10 @@ struct BatchLanes {
     double *seen_x0, *seen_x1, *seen_y0, *seen_y1;
     double* live;  // 1: the lane carries a droplet; 0: idle filler whose results are ignored
     double* stop;  // out: the Stop code of a live lane's droplet, 0 while it runs
+    // Per lane: its droplet's medium, and the step count at which the droplet stops on the
+    // time cap (lround(max_time / dt) as a double, or earlier where its group needs no more).
+    const BatchMedium* const* medium;
+    const double* cap;
     std::uint8_t* touched;     // touched[touched_row[lane] + grain] = 1 for every grain hit
     const int* touched_row;
     double* scratch;  // kBatchScratchDoubles * lanes doubles for the kernel

@@ -182,6 +182,7 @@ void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
     double* __restrict ly = lx + cap * L;
     double* __restrict lr2 = ly + cap * L;
     int* __restrict count = b.iscratch + kScratchCount * L;
+    const BatchMedium& md = *b.medium[l];
     double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
     for (int i = 0; i < c.np; ++i) {
         const double x = b.x[i * L + l], y = b.y[i * L + l];
@@ -191,7 +192,7 @@ void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
         y_lo = y < y_lo ? y : y_lo;
         y_hi = y > y_hi ? y : y_hi;
     }
-    const double bound = c.nb_bound, eps = c.nb_eps, W = c.W;
+    const double bound = md.nb_bound, eps = md.nb_eps, W = c.W;
     const bool boxed = x_lo <= x_hi && std::fabs(x_lo) <= bound && std::fabs(x_hi) <= bound &&
                        std::fabs(y_lo) <= bound && std::fabs(y_hi) <= bound;
     double X0 = INFINITY, X1 = -INFINITY, Y0 = INFINITY, Y1 = -INFINITY;
@@ -209,15 +210,15 @@ void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
                 a1 = a0 + (X1 - X0);
                 all_x = !(X1 - X0 < W);
             }
-            const double y_min = Y0 - c.g_reach_max - eps, y_max = Y1 + c.g_reach_max + eps;
-            int j = 0, hi = c.n_grains;  // first entry with g_y >= y_min
+            const double y_min = Y0 - md.g_reach_max - eps, y_max = Y1 + md.g_reach_max + eps;
+            int j = 0, hi = md.n_grains;  // first entry with g_y >= y_min
             while (j < hi) {
                 const int mid = j + (hi - j) / 2;
-                if (c.g_y[mid] < y_min) j = mid + 1;
+                if (md.g_y[mid] < y_min) j = mid + 1;
                 else hi = mid;
             }
-            for (; j < c.n_grains && c.g_y[j] <= y_max; ++j) {
-                const double gx = c.g_x[j], gy = c.g_y[j], rr = c.g_reach[j];
+            for (; j < md.n_grains && md.g_y[j] <= y_max; ++j) {
+                const double gx = md.g_x[j], gy = md.g_y[j], rr = md.g_reach[j];
                 const double qy = (gy < Y0 ? Y0 : gy > Y1 ? Y1 : gy) - gy;
                 if (qy * qy > rr * rr) continue;
                 bool near = all_x;
@@ -230,14 +231,14 @@ void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
                 if (m == cap) return false;
                 lx[m * L + l] = gx;
                 ly[m * L + l] = gy;
-                lr2[m * L + l] = c.g_r2[j];
+                lr2[m * L + l] = md.g_r2[j];
                 ++m;
             }
             return true;
         };
         bool filled = false;
-        for (double margin = c.nb_margin;; margin *= 0.25) {
-            if (margin < 1e-3 * c.nb_margin) margin = 0.0;
+        for (double margin = md.nb_margin;; margin *= 0.25) {
+            if (margin < 1e-3 * md.nb_margin) margin = 0.0;
             X0 = x_lo - margin;
             X1 = x_hi + margin;
             Y0 = y_lo - margin;
@@ -246,10 +247,10 @@ void rebuild_list(const BatchConstants& c, const BatchLanes& b, int l) {
             if (filled || margin == 0.0) break;
         }
         if (!filled) {  // too many images: every point in the box is resolved exactly
-            X0 = x_lo - c.nb_margin;
-            X1 = x_hi + c.nb_margin;
-            Y0 = y_lo - c.nb_margin;
-            Y1 = y_hi + c.nb_margin;
+            X0 = x_lo - md.nb_margin;
+            X1 = x_hi + md.nb_margin;
+            Y0 = y_lo - md.nb_margin;
+            Y1 = y_hi + md.nb_margin;
             lx[l] = 0.0;
             ly[l] = 0.0;
             lr2[l] = INFINITY;  // a point in the box is at a finite distance
@@ -337,22 +338,18 @@ constexpr int kCellsAtOnce = 4;
 // grain just resolves nothing. The lists are plain rows of [entry * L + lane],
 // so the tests are vector loads and arithmetic, without gathers. A lane with a point outside
 // its box gets a new list after the phase, from the points where they are then.
-template <int L>
+template <int L, bool Mixed>
 void collisions(const BatchConstants& c, const BatchLanes& b) {
+    // Mixed: the lanes' media may differ, each lane reads its own; otherwise all are lane 0's,
+    // read once (a copy, so that its arrays stay in registers).
+    const BatchMedium one = *b.medium[0];
     constexpr int G = 8;  // lanes per block sharing one list length
     const int n = c.np;
     const bool periodic = c.periodic, use_grid = c.use_grid;
     const double W = c.W, inv_w = c.inv_w, k_pen = c.k_pen;
     const double y_lo = c.y_lo, y_hi = c.y_hi;
-    const int n_entries = c.n_entries;
     const int gnx = c.nx, gny = c.ny;
     const double inv_cell_w = c.inv_cell_w, inv_cell_h = c.inv_cell_h;
-    const double* __restrict ex = c.ex;
-    const double* __restrict ey = c.ey;
-    const double* __restrict er = c.er;
-    const double* __restrict er2 = c.er2;
-    const int* __restrict eg = c.eg;
-    const int* __restrict cell_start = c.cell_start;
     const double* __restrict bx0 = b.scratch + kScratchBox * L;
     const double* __restrict bx1 = bx0 + L;
     const double* __restrict by0 = bx0 + 2 * L;
@@ -440,16 +437,17 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             const int l = __builtin_ctz(hit);
             hit &= hit - 1;
             const double xl = x[l], yl = y[l], xwl = xw[l];
-            int e = 0, end = n_entries;  // brute force: every entry
+            const BatchMedium& md = Mixed ? *b.medium[l] : one;
+            int e = 0, end = md.n_entries;  // brute force: every entry
             if (use_grid) {
                 const int k = many ? cell[l] : grid_cell(xwl, yl, y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
                 if (k < 0) continue;
-                e = cell_start[k];
-                end = cell_start[k + 1];
+                e = md.cell_start[k];
+                end = md.cell_start[k + 1];
             }
             if (e == end) continue;
             LanePoint q{xl, yl, xwl, vx[l], vy[l], 0.0, 0.0};
-            resolve_lane(ex, ey, er, er2, eg, e, end, k_pen, q, touched + touched_row[l]);
+            resolve_lane(md.ex, md.ey, md.er, md.er2, md.eg, e, end, k_pen, q, touched + touched_row[l]);
             x[l] = q.x;
             y[l] = q.y;
             vx[l] = q.vx;
@@ -635,7 +633,8 @@ int measure(const BatchConstants& c, const BatchLanes& b) {
     }
     const double np_d = c.np_d, dt = c.dt, H = c.H, blowup = c.blowup;
     const double stuck_drop = c.stuck_drop, stuck_window = c.stuck_window;
-    const double max_steps = c.max_steps, sample_interval = c.sample_interval;
+    const double sample_interval = c.sample_interval;
+    const double* __restrict cap_at = b.cap;
     double* __restrict sx = b.sx;
     double* __restrict sy = b.sy;
     double* __restrict ref_y = b.ref_y;
@@ -681,7 +680,7 @@ int measure(const BatchConstants& c, const BatchLanes& b) {
         const bool no_progress = going & (t - ref_t[l] > stuck_window) & !descended;
         ref_y[l] = (going & descended) ? cy : ref_y[l];
         ref_t[l] = (going & descended) ? t : ref_t[l];
-        const bool cap = going & (s >= max_steps) & !no_progress;
+        const bool cap = going & (s >= cap_at[l]) & !no_progress;
         const double code = bad           ? 1.0
                             : blow        ? 2.0
                             : exited      ? 3.0
@@ -698,10 +697,13 @@ int measure(const BatchConstants& c, const BatchLanes& b) {
 template <int L>
 long run(const BatchConstants& c, const BatchLanes& b) {
     static_assert(L % 8 == 0 && L <= 32, "8, 16 or 32 lanes: 64-byte rows, a 32-bit lane mask");
+    bool mixed = false;
+    for (int l = 1; l < L; ++l) mixed |= b.medium[l] != b.medium[0];
     for (long steps = 1;; ++steps) {
         kick_drift<L>(c, b);
         constraints<L>(c, b);
-        collisions<L>(c, b);
+        if (mixed) collisions<L, true>(c, b);
+        else collisions<L, false>(c, b);
         forces<L>(c, b);
         kick<L>(c, b);
         if (measure<L>(c, b) || steps == c.call_steps) return steps;

@@ -45,7 +45,7 @@ struct EntryArrays {
     }
 };
 
-// The kernel's contact prefilter (BatchConstants::g_x ..., rebuild_list() in
+// The kernel's contact prefilter (BatchMedium::g_x ..., rebuild_list() in
 // core/batch_kernel.inl): the broadphase's grain images (GrainGrid::all, the same doubles)
 // sorted by y, so that a lane's list is built from the images in its box's band. nb_eps =
 // 1e-9 of the box sizes is far above the rounding of a point's frame coordinate (about 1e-12
@@ -138,7 +138,6 @@ struct MediumRun {
         c.blowup = p.blowup_area * std::numbers::pi * p.R0 * p.R0;
         c.stuck_drop = p.stuck_drop;
         c.stuck_window = p.stuck_window;
-        c.max_steps = static_cast<double>(max_steps);
         c.sample_interval = static_cast<double>(p.path_sample_interval);
         c.call_steps = !opt.record_path && opt.path_every > 0 ? 1 : 0;
         c.use_grid = opt.broadphase == Broadphase::grid;
@@ -151,27 +150,27 @@ struct MediumRun {
         c.inv_cell_h = grid.inv_cell_h;
         c.nx = grid.nx;
         c.ny = grid.ny;
-        c.cell_start = grid.cell_start.data();
-        c.n_entries = static_cast<int>(entries.x.size());
-        c.ex = entries.x.data();
-        c.ey = entries.y.data();
-        c.er = entries.r.data();
-        c.er2 = entries.r2.data();
-        c.eg = entries.grain.data();
-        c.n_grains = static_cast<int>(pg.x.size());
-        c.g_x = pg.x.data();
-        c.g_y = pg.y.data();
-        c.g_reach = pg.reach.data();
-        c.g_r2 = pg.r2.data();
-        c.g_reach_max = pg.reach_max;
-        c.nb_eps = pg.eps;
-        c.nb_bound = pg.bound;
-        c.nb_margin = neighbour_margin(m, p);
+        med.cell_start = grid.cell_start.data();
+        med.n_entries = static_cast<int>(entries.x.size());
+        med.ex = entries.x.data();
+        med.ey = entries.y.data();
+        med.er = entries.r.data();
+        med.er2 = entries.r2.data();
+        med.eg = entries.grain.data();
+        med.n_grains = static_cast<int>(pg.x.size());
+        med.g_x = pg.x.data();
+        med.g_y = pg.y.data();
+        med.g_reach = pg.reach.data();
+        med.g_r2 = pg.r2.data();
+        med.g_reach_max = pg.reach_max;
+        med.nb_eps = pg.eps;
+        med.nb_bound = pg.bound;
+        med.nb_margin = neighbour_margin(m, p);
         // What a droplet's bits depend on besides its start and the cells' lists (a recording's
         // key, MediumRecording::key): the parameters as the kernel uses them, the grid's
         // geometry, the start height, the grain count and what is recorded of a result.
         key = {c.np_d, static_cast<double>(c.passes), c.dt, c.h, c.inv_dt, c.gx, c.gy, c.ks, c.kd, c.nRT,
-               c.floor_area, c.k_pen, c.H, c.blowup, c.stuck_drop, c.stuck_window, c.max_steps,
+               c.floor_area, c.k_pen, c.H, c.blowup, c.stuck_drop, c.stuck_window, static_cast<double>(max_steps),
                c.sample_interval, c.use_grid ? 1.0 : 0.0, c.periodic ? 1.0 : 0.0, c.W, c.y_lo, c.y_hi,
                c.inv_cell_w, c.inv_cell_h, static_cast<double>(c.nx), static_cast<double>(c.ny), y0,
                static_cast<double>(grains), static_cast<double>(opt.record_path ? 0 : opt.path_every),
@@ -182,12 +181,24 @@ struct MediumRun {
 
     BatchKernel kernel(int lanes) const { return lanes == 8 ? kernel8 : lanes == 16 ? kernel16 : kernel32; }
 
+    // Whether droplets of this medium and of o's may share a block: the same constants, that
+    // is the same domain and grid geometry (the calls' parameters and options are the same),
+    // and the same grain count (a block's touched rows). Compared by bits.
+    bool shares_blocks_with(const MediumRun& o) const {
+        const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+        return &p == &o.p && &opt == &o.opt && grains == o.grains && max_steps == o.max_steps &&
+               c.use_grid == o.c.use_grid && c.periodic == o.c.periodic && c.nx == o.c.nx && c.ny == o.c.ny &&
+               same(c.H, o.c.H) && same(c.W, o.c.W) && same(c.inv_w, o.c.inv_w) && same(c.y_lo, o.c.y_lo) &&
+               same(c.y_hi, o.c.y_hi) && same(c.inv_cell_w, o.c.inv_cell_w) && same(c.inv_cell_h, o.c.inv_cell_h);
+    }
+
     const SimParams& p;
     const SimOptions& opt;
     const GrainGrid& grid;
     EntryArrays entries;
     PrefilterGrains pg;
     BatchConstants c;
+    BatchMedium med;
     BatchKernel kernel8 = nullptr, kernel16 = nullptr, kernel32 = nullptr;
     int widest = 32;
     double H = 1.0, y0 = 0.0;
@@ -235,6 +246,48 @@ void load_fresh(DropletBatch& b, int lane, const SimParams& p, double x0, double
     b.load(lane, d, cx, cy);
 }
 
+// Lane 'lane's neighbour list emptied (its box holds no point), so that its next collisions
+// resolve every point exactly and rebuild the list: for a lane that takes a droplet of another
+// medium, whose grains the old list does not hold.
+void empty_neighbour_list(BatchLanes& v, int lane) {
+    const int L = v.lanes;
+    for (int row = 0; row < 4; ++row) v.scratch[(kScratchBox + row) * L + lane] = row % 2 == 0 ? INFINITY : -INFINITY;
+}
+
+// Where a block's lanes take their droplets: the starts of one or more sources in turn, each
+// with its medium's run. The media of one feed share blocks (MediumRun::shares_blocks_with).
+class Feed {
+public:
+    void add(StartSource* src, const MediumRun* mr) { parts_.push_back({src, mr}); }
+    std::size_t size() const { return parts_.size(); }
+    // The next start not yet taken, with its source and medium, if any. Only the feed takes
+    // from its sources.
+    bool take(StartSource*& src, const MediumRun*& mr, std::size_t& k) {
+        std::lock_guard<std::mutex> lock(mu_);
+        for (; next_ < parts_.size(); ++next_) {
+            if (!parts_[next_].src->take(k)) continue;
+            src = parts_[next_].src;
+            mr = parts_[next_].mr;
+            if (next_ + 1 == parts_.size() && src->exhausted()) done_.store(true, std::memory_order_release);
+            return true;
+        }
+        done_.store(true, std::memory_order_release);
+        return false;
+    }
+    // Every start taken: read by each block after every kernel call, so without a lock.
+    bool exhausted() const { return done_.load(std::memory_order_acquire); }
+
+private:
+    struct Part {
+        StartSource* src;
+        const MediumRun* mr;
+    };
+    std::vector<Part> parts_;
+    std::mutex mu_;
+    std::size_t next_ = 0;
+    std::atomic<bool> done_{false};
+};
+
 // What a pooled run counts (DropletPoolStats), from every thread.
 struct PoolCounters {
     std::atomic<long> splits{0}, cut{0}, lane_steps{0}, droplet_steps{0};
@@ -245,61 +298,78 @@ class Splitter {
 public:
     virtual ~Splitter() = default;
     virtual bool wanted() const = 0;
-    virtual void spawn(std::shared_ptr<Block> b, StartSource& src) = 0;
+    virtual void spawn(std::shared_ptr<Block> b) = 0;
     virtual PoolCounters& counters() = 0;
 };
 
-// One block of lanes of one medium: its droplets side by side, refilled from its source as
-// earlier ones stop; when the source has no starts left and at most half the lanes are live,
-// the live ones move to a narrower block. A droplet's bits do not depend on its lane, its
-// neighbours, its block or when it started, so blocks may be refilled, narrowed and split in
-// any order without changing a result.
+// One block of lanes: droplets side by side, each of its own source and medium (media that
+// share blocks), refilled from the feed as earlier ones stop; when the feed has no starts left
+// and at most half the lanes are live, the live ones move to a narrower block. A droplet's bits
+// do not depend on its lane, its neighbours, its block or when it started, so blocks may be
+// refilled, narrowed and split in any order without changing a result.
 class Block {
 public:
-    Block(const MediumRun& mr, int lanes)
-        : mr_(mr), L_(lanes), batch_(mr.p.np, lanes), stride_(mr.grains + 1),
+    // 'base': the run whose constants the block's media share (any of the feed's).
+    Block(const MediumRun& base, int lanes, Feed& feed)
+        : base_(base), feed_(feed), L_(lanes), batch_(base.p.np, lanes), stride_(base.grains + 1),
           touched_((static_cast<std::size_t>(lanes) + 1) * stride_, 0), row_(lanes), row_offset_(lanes),
-          start_(lanes, 0), every_(mr.opt.record_path ? 0 : mr.opt.path_every),
-          lane_path_(every_ > 0 ? lanes : 0) {
+          start_(lanes, 0), src_(lanes, nullptr), every_of_(lanes, 0), mr_(lanes, &base), med_(lanes, &base.med), cap_(lanes, 0.0),
+          every_(base.opt.record_path ? 0 : base.opt.path_every), lane_path_(every_ > 0 ? lanes : 0) {
         init_neighbour_lists(batch_.lanes_view());
         for (int lane = 0; lane < L_; ++lane) row_[lane] = idle_row();
     }
 
-    // Every lane takes a start of 'src' while it has some; the others idle.
-    void fill(StartSource& src) {
+    // Every lane takes a start of the feed while it has some; the others idle.
+    void fill() {
         for (int lane = 0; lane < L_; ++lane)
-            if (take_and_load(src, lane, lane)) ++live_;
+            if (take_and_load(lane, lane)) ++live_;
         for (int lane = 0; lane < L_; ++lane)
             if (!batch_.live(lane) && live_ > 0) idle(lane, first_live());
     }
 
     int live() const { return live_; }
 
-    // Runs until every droplet of the block has ended (or was cut), refilling from 'src'.
-    void run(StartSource& src, Splitter* splitter) {
+    // Runs until every droplet of the block has ended (or was cut), refilling from the feed.
+    void run(Splitter* splitter) {
         std::vector<int> freed;
         while (live_ > 0) {
             BatchLanes& v = batch_.lanes_view();
             for (int lane = 0; lane < L_; ++lane) row_offset_[lane] = row_[lane] * static_cast<int>(stride_);
             v.touched = touched_.data();
             v.touched_row = row_offset_.data();
-            // A cut before the time cap is the kernel's time cap for this call: every lane then
-            // stops at the cut at the latest, with its bits up to there unchanged (the cap only
-            // sets the stop code, and only where no other stop applies).
-            const long cut = src.cut();
-            BatchConstants c = mr_.c;
-            if (cut >= 0 && cut < mr_.max_steps) c.max_steps = static_cast<double>(cut);
-            // A recording's snapshots fall on each droplet's multiples of 'every' steps, whatever
-            // its lane's neighbours: the call ends at the first lane's next one.
-            const long every = src.record_every();
-            c.track_seen = every > 0;
-            if (every > 0 && c.call_steps != 1) {
-                long next = every;
-                for (int lane = 0; lane < L_; ++lane)
-                    if (batch_.live(lane)) next = std::min(next, every - batch_.steps(lane) % every);
-                c.call_steps = next;
+            v.medium = med_.data();
+            v.cap = cap_.data();
+            BatchConstants c = base_.c;
+            // Each lane's time cap: its group's cut where that comes before the real one (the
+            // cap only sets the stop code, and only where no other stop applies, so a droplet
+            // stops at the cut at the latest with its bits up to there unchanged). A
+            // recording's snapshots fall on each droplet's multiples of its source's 'every'
+            // steps, whatever its lane's neighbours: the call ends at the first lane's next one.
+            // (A compact path makes every call one step: the loop asks each source once.)
+            long next = 0;
+            bool seen = false;
+            const StartSource* asked = nullptr;
+            long cut = -1;
+            for (int lane = 0; lane < L_; ++lane) {
+                long cap = mr_[lane]->max_steps;
+                if (batch_.live(lane)) {
+                    if (src_[lane] != asked) {
+                        asked = src_[lane];
+                        cut = asked->cut();
+                    }
+                    if (cut >= 0 && cut < cap) cap = cut;
+                    const long every = every_of_[lane];
+                    if (every > 0) {
+                        const long to = every - batch_.steps(lane) % every;
+                        next = seen ? std::min(next, to) : to;
+                        seen = true;
+                    }
+                }
+                cap_[lane] = static_cast<double>(cap);
             }
-            const long steps = mr_.kernel(L_)(c, v);
+            c.track_seen = seen;
+            if (seen && c.call_steps != 1) c.call_steps = next;
+            const long steps = base_.kernel(L_)(c, v);
             if (splitter) {
                 PoolCounters& n = splitter->counters();
                 n.lane_steps.fetch_add(steps * L_, std::memory_order_relaxed);
@@ -314,25 +384,32 @@ public:
                 if (every_ > 0 && code != static_cast<int>(Stop::non_finite) &&
                     code != static_cast<int>(Stop::blow_up) && s % every_ == 0)
                     lane_path_[lane].push_back(
-                        {static_cast<double>(s) * mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane)});
+                        {static_cast<double>(s) * base_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane)});
                 if (code == 0) {
-                    if (every > 0 && s % every == 0) snapshot(src, lane);
+                    const long every = every_of_[lane];
+                    if (every > 0 && s % every == 0) snapshot(lane);
                     continue;
                 }
-                if (!(code == static_cast<int>(Stop::time_cap) && s < mr_.max_steps)) finish(src, lane);
+                if (!(code == static_cast<int>(Stop::time_cap) && s < mr_[lane]->max_steps)) finish(lane);
                 else if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                 freed.push_back(lane);  // ended, or reached the cut (the cap above)
             }
-            // Droplets past the cut as it is now (ends above may have lowered it) are not needed.
-            const long now = src.cut();
-            if (now >= 0)
-                for (int lane = 0; lane < L_; ++lane)
-                    if (batch_.live(lane) && batch_.stop(lane) == 0 && batch_.steps(lane) >= now) {
-                        freed.push_back(lane);
-                        if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
-                    }
+            // Droplets past their group's cut as it is now (ends above may have lowered it) are
+            // not needed.
+            asked = nullptr;
+            for (int lane = 0; lane < L_; ++lane) {
+                if (!batch_.live(lane) || batch_.stop(lane) != 0) continue;
+                if (src_[lane] != asked) {
+                    asked = src_[lane];
+                    cut = asked->cut();
+                }
+                if (cut >= 0 && batch_.steps(lane) >= cut) {
+                    freed.push_back(lane);
+                    if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
+                }
+            }
             for (int lane : freed) {
-                if (!take_and_load(src, lane, row_[lane])) {
+                if (!take_and_load(lane, row_[lane])) {
                     batch_.set_live(lane, false);
                     row_[lane] = idle_row();
                     --live_;
@@ -342,10 +419,10 @@ public:
             const int some_live = first_live();
             for (int lane : freed)
                 if (!batch_.live(lane)) idle(lane, some_live);
-            if (!src.exhausted()) continue;
+            if (!feed_.exhausted()) continue;
             if (splitter && live_ >= 2 && splitter->wanted()) {
                 // An idle thread takes the later half of the live droplets.
-                splitter->spawn(split_off(live_ / 2), src);
+                splitter->spawn(split_off(live_ / 2));
                 splitter->counters().splits.fetch_add(1, std::memory_order_relaxed);
             }
             if (L_ > 8 && live_ <= L_ / 2) narrow();
@@ -360,31 +437,43 @@ private:
         return -1;
     }
 
+    // The lane's droplet is now of 'mr's medium (its list emptied if it was of another).
+    void set_medium(int lane, const MediumRun* mr) {
+        if (med_[lane] != &mr->med) empty_neighbour_list(batch_.lanes_view(), lane);
+        mr_[lane] = mr;
+        med_[lane] = &mr->med;
+    }
+
     // Lane 'lane' (touched row r) takes the next start whose droplet is to run, if any: afresh,
     // or resumed from a recording; a start whose recorded result stands ends at once.
-    bool take_and_load(StartSource& src, int lane, int r) {
+    bool take_and_load(int lane, int r) {
+        StartSource* src;
+        const MediumRun* mr;
         std::size_t k;
-        while (src.take(k)) {
-            const ResumeFrom* from = src.resume(k);
-            DropletRecording* rec = src.recording(k);
+        while (feed_.take(src, mr, k)) {
+            const ResumeFrom* from = src->resume(k);
+            DropletRecording* rec = src->recording(k);
             if (from && from->snapshot == static_cast<long>(from->from->steps.size())) {
                 if (rec) *rec = *from->from;
-                src.resumed(k, from->from->result->steps);
-                src.ended(k, DropletResult(*from->from->result));
+                src->resumed(k, from->from->result->steps);
+                src->ended(k, DropletResult(*from->from->result));
                 continue;
             }
             start_[lane] = k;
+            src_[lane] = src;
+            every_of_[lane] = src->record_every();
+            set_medium(lane, mr);
             row_[lane] = r;
             std::uint8_t* touched = touched_.data() + static_cast<std::size_t>(r) * stride_;
             if (from) {
-                resume(src, lane, *from, rec, touched);
+                resume(lane, *from, rec, touched);
                 return true;
             }
             double cx, cy;
-            load_fresh(batch_, lane, mr_.p, src.x0(k), mr_.y0, cx, cy);
+            load_fresh(batch_, lane, mr->p, src->x0(k), mr->y0, cx, cy);
             if (every_ > 0) lane_path_[lane] = {{0.0, cx, cy}};
             std::memset(touched, 0, stride_);
-            if (rec) snapshot(src, lane);
+            if (rec) snapshot(lane);
             return true;
         }
         return false;
@@ -392,18 +481,19 @@ private:
 
     // The lane continues the recorded droplet from its snapshot, and its recording (if any)
     // starts as a copy of the recorded one up to there.
-    void resume(StartSource& src, int lane, const ResumeFrom& from, DropletRecording* rec, std::uint8_t* touched) {
+    void resume(int lane, const ResumeFrom& from, DropletRecording* rec, std::uint8_t* touched) {
         const DropletRecording& d = *from.from;
-        const std::size_t j = static_cast<std::size_t>(from.snapshot), size = DropletBatch::saved_lane_size(mr_.p.np);
+        const std::size_t grains = base_.grains;
+        const std::size_t j = static_cast<std::size_t>(from.snapshot), size = DropletBatch::saved_lane_size(base_.p.np);
         batch_.restore_lane(lane, d.state.data() + j * size);
-        std::memcpy(touched, d.touched.data() + j * mr_.grains, mr_.grains);
-        touched[mr_.grains] = 0;
+        std::memcpy(touched, d.touched.data() + j * grains, grains);
+        touched[grains] = 0;
         if (every_ > 0) lane_path_[lane].assign(d.path.begin(), d.path.begin() + static_cast<long>(d.path_points[j]));
-        src.resumed(start_[lane], d.steps[j]);
+        src_[lane]->resumed(start_[lane], d.steps[j]);
         if (!rec) return;
         rec->steps.assign(d.steps.begin(), d.steps.begin() + static_cast<long>(j) + 1);
         rec->state.assign(d.state.begin(), d.state.begin() + static_cast<long>((j + 1) * size));
-        rec->touched.assign(d.touched.begin(), d.touched.begin() + static_cast<long>((j + 1) * mr_.grains));
+        rec->touched.assign(d.touched.begin(), d.touched.begin() + static_cast<long>((j + 1) * grains));
         rec->path_points.assign(d.path_points.begin(), d.path_points.begin() + static_cast<long>(j) + 1);
         rec->box.assign(d.box.begin(), d.box.begin() + static_cast<long>(4 * (j + 1)));
         rec->path.assign(d.path.begin(), d.path.begin() + static_cast<long>(d.path_points[j]));
@@ -411,15 +501,15 @@ private:
 
     // The lane's droplet as its recording's next snapshot (DropletRecording), and its seen box
     // emptied for the next interval.
-    void snapshot(StartSource& src, int lane) {
-        DropletRecording* rec = src.recording(start_[lane]);
+    void snapshot(int lane) {
+        DropletRecording* rec = src_[lane]->recording(start_[lane]);
         if (!rec) return;
         rec->steps.push_back(batch_.steps(lane));
-        const std::size_t size = DropletBatch::saved_lane_size(mr_.p.np), at = rec->state.size();
+        const std::size_t size = DropletBatch::saved_lane_size(base_.p.np), at = rec->state.size();
         rec->state.resize(at + size);
         batch_.save_lane(lane, rec->state.data() + at);
         const std::uint8_t* touched = touched_.data() + static_cast<std::size_t>(row_[lane]) * stride_;
-        rec->touched.insert(rec->touched.end(), touched, touched + mr_.grains);
+        rec->touched.insert(rec->touched.end(), touched, touched + base_.grains);
         for (double b : {batch_.seen_x0(lane), batch_.seen_x1(lane), batch_.seen_y0(lane), batch_.seen_y1(lane)})
             rec->box.push_back(b);
         if (every_ > 0) {
@@ -430,26 +520,29 @@ private:
         batch_.reset_seen(lane);
     }
 
-    // An idle lane computes a copy of a live droplet (finite, ordinary numbers); its results
-    // are ignored and it writes its touched grains to the idle row.
+    // An idle lane computes a copy of a live droplet (finite, ordinary numbers, on the live
+    // droplet's medium); its results are ignored and it writes its touched grains to the idle row.
     void idle(int lane, int copy_of) {
         batch_.copy_lane(lane, batch_, copy_of);
         batch_.set_live(lane, false);
+        set_medium(lane, mr_[copy_of]);
         row_[lane] = idle_row();
     }
 
-    void finish(StartSource& src, int lane) {
+    void finish(int lane) {
         const std::size_t k = start_[lane];
+        StartSource& src = *src_[lane];
+        const MediumRun& mr = *mr_[lane];
         DropletResult res;
         res.x0 = src.x0(k);
-        res.reference_area = mr_.opt.reference_area;
+        res.reference_area = mr.opt.reference_area;
         res.pressure_clamps = batch_.clamps(lane);
         const long s = batch_.steps(lane);
         finish_result(res, static_cast<Stop>(batch_.stop(lane)), s, batch_.path(lane), batch_.area_min(lane),
                       batch_.area_max(lane), touched_.data() + static_cast<std::size_t>(row_[lane]) * stride_,
-                      mr_.grains, mr_.p, mr_.H);
+                      mr.grains, mr.p, mr.H);
         if (every_ > 0) {
-            end_compact_path(lane_path_[lane], s, mr_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane));
+            end_compact_path(lane_path_[lane], s, mr.p.dt, batch_.sample_x(lane), batch_.sample_y(lane));
             res.path = std::move(lane_path_[lane]);
         }
         if (DropletRecording* rec = src.recording(k)) {
@@ -462,11 +555,16 @@ private:
         src.ended(k, std::move(res));
     }
 
-    // Moves live lane 'from' of this block into lane 'to' of 'b', touched row and path with it.
+    // Moves live lane 'from' of this block into lane 'to' of 'b' (whose lists are empty),
+    // touched row, path, source and medium with it.
     void move_lane(Block& b, int to, int from) {
         b.batch_.copy_lane(to, batch_, from);
         if (every_ > 0) b.lane_path_[to] = std::move(lane_path_[from]);
         b.start_[to] = start_[from];
+        b.src_[to] = src_[from];
+        b.every_of_[to] = every_of_[from];
+        b.mr_[to] = mr_[from];
+        b.med_[to] = med_[from];
         b.row_[to] = to;
         std::memcpy(b.touched_.data() + static_cast<std::size_t>(to) * stride_,
                     touched_.data() + static_cast<std::size_t>(row_[from]) * stride_, stride_);
@@ -475,10 +573,14 @@ private:
     // The live droplets into the narrowest block that holds them (their own rows kept).
     void narrow() {
         const int narrow = lanes_for(static_cast<std::size_t>(live_), L_);
-        DropletBatch nb(mr_.p.np, narrow);
+        DropletBatch nb(base_.p.np, narrow);
         init_neighbour_lists(nb.lanes_view());
         std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row());
         std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
+        std::vector<StartSource*> nsrc(static_cast<std::size_t>(narrow), nullptr);
+        std::vector<long> nevery(static_cast<std::size_t>(narrow), 0);
+        std::vector<const MediumRun*> nmr(static_cast<std::size_t>(narrow), &base_);
+        std::vector<const BatchMedium*> nmed(static_cast<std::size_t>(narrow), &base_.med);
         std::vector<std::vector<PathPoint>> npath(every_ > 0 ? static_cast<std::size_t>(narrow) : 0);
         int k = 0;
         for (int lane = 0; lane < L_; ++lane) {
@@ -487,23 +589,34 @@ private:
             if (every_ > 0) npath[k] = std::move(lane_path_[lane]);
             nrow[k] = row_[lane];
             nstart[k] = start_[lane];
+            nsrc[k] = src_[lane];
+            nevery[k] = every_of_[lane];
+            nmr[k] = mr_[lane];
+            nmed[k] = med_[lane];
             ++k;
         }
         for (int lane = k; lane < narrow; ++lane) {
             nb.copy_lane(lane, nb, 0);
             nb.set_live(lane, false);
+            nmr[lane] = nmr[0];
+            nmed[lane] = nmed[0];
         }
         batch_ = std::move(nb);
         row_ = std::move(nrow);
         start_ = std::move(nstart);
+        src_ = std::move(nsrc);
+        every_of_ = std::move(nevery);
+        mr_ = std::move(nmr);
+        med_ = std::move(nmed);
         lane_path_ = std::move(npath);
         row_offset_.resize(static_cast<std::size_t>(narrow));
+        cap_.resize(static_cast<std::size_t>(narrow));
         L_ = narrow;
     }
 
     // A new block with the last 'count' live droplets of this one, which idles their lanes.
     std::shared_ptr<Block> split_off(int count) {
-        auto b = std::make_shared<Block>(mr_, lanes_for(static_cast<std::size_t>(count), L_));
+        auto b = std::make_shared<Block>(base_, lanes_for(static_cast<std::size_t>(count), L_), feed_);
         std::vector<int> moved;
         for (int lane = L_ - 1; lane >= 0 && static_cast<int>(moved.size()) < count; --lane)
             if (batch_.live(lane)) moved.push_back(lane);
@@ -518,14 +631,22 @@ private:
         return b;
     }
 
-    const MediumRun& mr_;
+    const MediumRun& base_;
+    Feed& feed_;
     int L_;
     DropletBatch batch_;
     std::size_t stride_;
     // touched rows: one per lane of the first (widest) block, plus one for idle lanes (the last)
     std::vector<std::uint8_t> touched_;
     std::vector<int> row_, row_offset_;
+    // Per lane: its start's index in its source, the source and its record_every(), the
+    // medium's run and broadphase, and the time cap of the next kernel call (BatchLanes::cap).
     std::vector<std::size_t> start_;
+    std::vector<StartSource*> src_;
+    std::vector<long> every_of_;
+    std::vector<const MediumRun*> mr_;
+    std::vector<const BatchMedium*> med_;
+    std::vector<double> cap_;
     // The compact path of each lane's droplet (SimOptions::path_every), as simulate_droplet's.
     int every_;
     std::vector<std::vector<PathPoint>> lane_path_;
@@ -581,9 +702,11 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
                               for (std::size_t k = b; k < n; k += blocks) which.push_back(k);
                               const int lanes = lanes_for(which.size(), mr.widest);
                               ListSource src(x0s, std::move(which), out.data());
-                              Block block(mr, lanes);
-                              block.fill(src);
-                              block.run(src, nullptr);
+                              Feed feed;
+                              feed.add(&src, &mr);
+                              Block block(mr, lanes, feed);
+                              block.fill();
+                              block.run(nullptr);
                           }
                       });
     return out;
@@ -592,12 +715,12 @@ std::vector<DropletResult> simulate_droplets_batch(const Medium& m, const GrainG
 // ---- Pooled groups (simulate_droplet_groups) ----
 //
 // A search evaluates a batch of candidates: a medium each, its droplets from the objective's
-// starts. One block of lanes holds droplets of one medium only (BatchConstants is one grid),
-// so the pool shares out work at the block level: every group's blocks are TBB tasks, a block
-// refills its lanes from its own group's starts (whichever block of the group asks first),
-// and a block that has no starts left to refill from, while some thread has nothing to do,
-// hands the later half of its live droplets to a new task (a split). Splitting, narrowing and
-// refilling only move droplets between lanes, which never changes a droplet's bits.
+// starts. The pool shares out work at the block level: blocks are TBB tasks, each refilling
+// its lanes from its feed (a group's starts, or those of several small groups in turn, whose
+// media share BatchConstants and each lane reads its own BatchMedium), and a block that has no
+// starts left to refill from, while some thread has nothing to do, hands the later half of
+// its live droplets to a new task (a split). Splitting, narrowing and refilling only move
+// droplets between lanes, which never changes a droplet's bits.
 //
 // A stop rule (DropletGroupStop) makes the group's result a function of its droplets alone,
 // whatever the schedule: the decision step D is the first step s such that the droplets that
@@ -742,9 +865,8 @@ public:
     bool wanted() const override {
         return pending_.load(std::memory_order_relaxed) == 0 && running_.load(std::memory_order_relaxed) < threads_;
     }
-    void spawn(std::shared_ptr<Block> b, StartSource& src) override {
-        StartSource* s = &src;
-        run([this, b, s] { b->run(*s, this); });
+    void spawn(std::shared_ptr<Block> b) override {
+        run([this, b] { b->run(this); });
     }
     template <class F>
     void run(F f) {
@@ -802,6 +924,16 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         std::min<std::size_t>(static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
                               tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
     Pool pool(std::max(1, threads));
+    // The groups on the batch kernel, in order, into feeds. A group with droplets enough to
+    // fill a block of the widest lanes has a feed of its own; the smaller ones (a racing
+    // round's few starts, a resumed group's few droplets left to run) share feeds, of media
+    // that share blocks, whose blocks refill their lanes from the feed's groups in turn.
+    // Mixing media costs the lanes of a block their shared grid in cache: the default search,
+    // whose groups fill blocks, ran 1.026 times as long with every group in one feed.
+    std::vector<std::unique_ptr<Feed>> feeds;
+    std::vector<const MediumRun*> feed_base;
+    std::vector<std::size_t> feed_live;
+    std::vector<bool> feed_shared;
     for (std::size_t g = 0; g < G; ++g) {
         GroupSource* src = sources[g].get();
         const std::size_t n = groups[g].x0s.size();
@@ -815,18 +947,37 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
                 });
             continue;
         }
-        // As many blocks as simulate_droplets would make for the droplets that will run (a
-        // resumed group's recorded results take no lane); each takes the group's next starts.
         const MediumRun* mr = runs[g].get();
-        const std::size_t per_block = kStartsPerLane * static_cast<std::size_t>(mr->widest);
-        const std::size_t live = std::max<std::size_t>(1, src->to_run());
-        const std::size_t blocks = std::max<std::size_t>(1, (live + per_block - 1) / per_block);
+        const bool own = src->to_run() >= static_cast<std::size_t>(mr->widest);
+        std::size_t f = 0;
+        while (!own && f < feeds.size() && !(feed_shared[f] && feed_base[f]->shares_blocks_with(*mr))) ++f;
+        if (own || f == feeds.size()) {
+            f = feeds.size();
+            feed_shared.push_back(!own);
+            feeds.push_back(std::make_unique<Feed>());
+            feed_base.push_back(mr);
+            feed_live.push_back(0);
+        }
+        feeds[f]->add(src, mr);
+        feed_live[f] += src->to_run();  // a resumed group's recorded results take no lane
+    }
+    // As many blocks per feed as simulate_droplets would make for its droplets that will run,
+    // but one per thread while the droplets fill their lanes (a feed of a few droplets per
+    // group would otherwise start on one thread).
+    const std::size_t T = static_cast<std::size_t>(std::max(1, threads));
+    for (std::size_t f = 0; f < feeds.size(); ++f) {
+        const MediumRun* mr = feed_base[f];
+        Feed* feed = feeds[f].get();
+        const std::size_t W = static_cast<std::size_t>(mr->widest), per_block = kStartsPerLane * W;
+        const std::size_t live = std::max<std::size_t>(1, feed_live[f]);
+        const std::size_t blocks =
+            std::max<std::size_t>(1, std::min((live + W - 1) / W, std::max((live + per_block - 1) / per_block, T)));
         for (std::size_t b = 0; b < blocks; ++b)
-            pool.run([src, mr, live, blocks, pp = &pool] {
-                if (src->exhausted()) return;
-                Block block(*mr, lanes_for((live + blocks - 1) / blocks, mr->widest));
-                block.fill(*src);
-                block.run(*src, pp);
+            pool.run([feed, mr, live, blocks, pp = &pool] {
+                if (feed->exhausted()) return;
+                Block block(*mr, lanes_for((live + blocks - 1) / blocks, mr->widest), *feed);
+                block.fill();
+                block.run(pp);
             });
     }
     pool.wait();
@@ -839,6 +990,8 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         stats->droplets_cut += n.cut.load();
         stats->lane_steps += n.lane_steps.load();
         stats->droplet_steps += n.droplet_steps.load();
+        for (std::size_t f = 0; f < feeds.size(); ++f)
+            if (feeds[f]->size() > 1) stats->groups_shared += static_cast<long>(feeds[f]->size());
     }
     return out;
 }

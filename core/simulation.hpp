@@ -117,12 +117,16 @@ struct DropletPoolStats {
     long lane_steps = 0;     ///< steps times lanes the batch kernel ran, idle lanes included
     long droplet_steps = 0;  ///< steps of live droplets among them
     long resumed_steps = 0;  ///< steps not simulated: droplets resumed from a recording
+    long groups_shared = 0;  ///< groups whose droplets shared blocks with other groups'
 };
 
 /// Many groups of droplets (one medium and its starts each) pooled over every thread: each
 /// group's blocks of lanes refill from the group's starts, blocks of every group run side by
 /// side, and a thread that runs out of work takes half of the droplets of a block still
 /// running, so that a batch ends when its work does rather than with its slowest group.
+/// Groups with fewer droplets to run than a block has lanes share blocks with other such
+/// groups whose media have the same domain, grid geometry and grain count (a racing round, a
+/// resumed group): a block's lanes then hold droplets of several media.
 /// Every result that ends equals simulate_droplets' bit for bit (a droplet's bits do not
 /// depend on its lane, block, neighbours or thread), and so do the compact paths
 /// (SimOptions::path_every). A group with a stop rule drops the droplets it no longer needs

@@ -459,6 +459,64 @@ TEST(BatchKernel, AStopRuleDecidesAtTheSameStepWhateverTheSchedule) {
     }
 }
 
+TEST(BatchKernel, SmallGroupsOfDifferentMediaShareBlocksWithTheSameBits) {
+    // Six layouts of one medium, every grain moved a little (a search's batch: the same grain
+    // count and grid geometry), five starts each: too few to fill a block, so the groups share
+    // blocks, each lane reading its own droplet's medium. Some groups have stop rules. Every
+    // droplet that ends has the scalar kernel's bits, and every decision is the one its own
+    // droplets give, on 1 and 2 threads and every lane width; a group with a block's worth of
+    // starts keeps its blocks to itself.
+    const Medium base = test::random_medium(0.55, 5, 0.04);
+    std::vector<Medium> media;
+    for (int k = 0; k < 6; ++k) {
+        Medium m = base;
+        for (std::size_t i = 0; i < m.grains.size(); ++i) {
+            m.grains[i].x += 0.004 * std::sin(1.7 * static_cast<double>(i) + k);
+            m.grains[i].y = std::clamp(m.grains[i].y + 0.004 * std::cos(2.3 * static_cast<double>(i) + k), 0.0, 1.0);
+        }
+        media.push_back(std::move(m));
+    }
+    const std::vector<double> x0 = spread(5, 0.1, 0.9);
+    const std::vector<DropletGroupStop> rules = {{}, {1, false}, {}, {2, true}, {1, true}, {}};
+    std::vector<std::vector<DropletResult>> full;
+    for (const Medium& m : media) {
+        const GrainGrid grid = build_grain_grid(m);
+        std::vector<DropletResult> r;
+        for (double x : x0) r.push_back(simulate_droplet(m, grid, SimParams{}, x));
+        full.push_back(std::move(r));
+    }
+    for (int threads : {1, 2}) {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+        for (int lanes : {8, 16, 32}) {
+            if (kSanitized && lanes == 16) continue;
+            std::vector<DropletGroup> groups;
+            for (std::size_t g = 0; g < media.size(); ++g) groups.push_back({&media[g], x0, rules[g]});
+            SimOptions o;
+            o.lanes = lanes;
+            DropletPoolStats stats;
+            const auto got = simulate_droplet_groups(groups, SimParams{}, o, &stats);
+            EXPECT_EQ(stats.groups_shared, 6) << lanes << " lanes";
+            for (std::size_t g = 0; g < media.size(); ++g) {
+                const long want = expected_decision(full[g], rules[g]);
+                const std::string where = "layout " + std::to_string(g) + ", " + std::to_string(threads) +
+                                          " threads, " + std::to_string(lanes) + " lanes";
+                EXPECT_EQ(got[g].decided_at, want) << where;
+                for (std::size_t i = 0; i < x0.size(); ++i) {
+                    const bool ended = want < 0 || full[g][i].steps <= want;
+                    EXPECT_EQ(got[g].ended[i], ended ? 1 : 0) << where << ", start " << i;
+                    if (ended) expect_identical(got[g].drops[i], full[g][i], where + ", start " + std::to_string(i));
+                }
+            }
+        }
+    }
+    // A group that fills a block of the widest lanes runs in blocks of its own.
+    const std::vector<double> many = spread(40, 0.05, 0.95);
+    std::vector<DropletGroup> big = {{&media[0], many, {}}, {&media[1], x0, {}}};
+    DropletPoolStats stats;
+    simulate_droplet_groups(big, SimParams{}, SimOptions{}, &stats);
+    EXPECT_EQ(stats.groups_shared, 0);
+}
+
 TEST(BatchKernel, BadOptionsAreInputErrors) {
     const Medium m = test::random_medium(0.7, 1);
     const std::vector<double> x0 = {0.5};
