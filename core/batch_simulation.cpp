@@ -962,16 +962,17 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         feed_live[f] += src->to_run();  // a resumed group's recorded results take no lane
     }
     // As many blocks per feed as simulate_droplets would make for its droplets that will run,
-    // but one per thread while the droplets fill their lanes (a feed of a few droplets per
-    // group would otherwise start on one thread).
+    // but for a shared feed one per thread while its droplets fill their lanes (the few
+    // droplets of each of its groups would otherwise start on one thread).
     const std::size_t T = static_cast<std::size_t>(std::max(1, threads));
     for (std::size_t f = 0; f < feeds.size(); ++f) {
         const MediumRun* mr = feed_base[f];
         Feed* feed = feeds[f].get();
         const std::size_t W = static_cast<std::size_t>(mr->widest), per_block = kStartsPerLane * W;
         const std::size_t live = std::max<std::size_t>(1, feed_live[f]);
-        const std::size_t blocks =
-            std::max<std::size_t>(1, std::min((live + W - 1) / W, std::max((live + per_block - 1) / per_block, T)));
+        std::size_t blocks = (live + per_block - 1) / per_block;
+        if (feed_shared[f]) blocks = std::min((live + W - 1) / W, std::max(blocks, T));
+        blocks = std::max<std::size_t>(1, blocks);
         for (std::size_t b = 0; b < blocks; ++b)
             pool.run([feed, mr, live, blocks, pp = &pool] {
                 if (feed->exhausted()) return;
