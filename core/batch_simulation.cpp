@@ -82,10 +82,18 @@ double neighbour_margin(const Medium& m, const SimParams& p) {
     return r > 0.0 ? std::min(p.R0, 0.9 * r) : p.R0;
 }
 
+// Lane 'lane's neighbour list emptied (its box holds no point), so that its next collisions
+// resolve every point exactly and rebuild the list: a new block's lanes, and a lane that takes a
+// droplet of another medium, whose grains the old list does not hold.
+void empty_neighbour_list(BatchLanes& v, int lane) {
+    const int L = v.lanes;
+    for (int row = 0; row < 4; ++row) v.scratch[(kScratchBox + row) * L + lane] = row % 2 == 0 ? INFINITY : -INFINITY;
+}
+
 // Every lane's list empty and its box empty, so its first step rebuilds it.
 void init_neighbour_lists(BatchLanes& v) {
     const int L = v.lanes;
-    for (int k = 0; k < 4 * L; ++k) v.scratch[kScratchBox * L + k] = k / L % 2 == 0 ? INFINITY : -INFINITY;
+    for (int lane = 0; lane < L; ++lane) empty_neighbour_list(v, lane);
     for (int k = 0; k < 3 * kNeighbourCap * L; ++k) {
         const bool r2_row = k >= 2 * kNeighbourCap * L;
         v.scratch[kScratchList * L + k] = r2_row ? -1.0 : 0.0;
@@ -246,14 +254,6 @@ void load_fresh(DropletBatch& b, int lane, const SimParams& p, double x0, double
     b.load(lane, d, cx, cy);
 }
 
-// Lane 'lane's neighbour list emptied (its box holds no point), so that its next collisions
-// resolve every point exactly and rebuild the list: for a lane that takes a droplet of another
-// medium, whose grains the old list does not hold.
-void empty_neighbour_list(BatchLanes& v, int lane) {
-    const int L = v.lanes;
-    for (int row = 0; row < 4; ++row) v.scratch[(kScratchBox + row) * L + lane] = row % 2 == 0 ? INFINITY : -INFINITY;
-}
-
 // Where a block's lanes take their droplets: the starts of one or more sources in turn, each
 // with its medium's run. The media of one feed share blocks (MediumRun::shares_blocks_with).
 class Feed {
@@ -346,18 +346,22 @@ public:
             // recording's snapshots fall on each droplet's multiples of its source's 'every'
             // steps, whatever its lane's neighbours: the call ends at the first lane's next one.
             // (A compact path makes every call one step: the loop asks each source once.)
-            long next = 0;
-            bool seen = false;
             const StartSource* asked = nullptr;
             long cut = -1;
+            const auto cut_of = [&](int lane) {
+                if (src_[lane] != asked) {
+                    asked = src_[lane];
+                    cut = asked->cut();
+                }
+                return cut;
+            };
+            long next = 0;
+            bool seen = false;
             for (int lane = 0; lane < L_; ++lane) {
                 long cap = mr_[lane]->max_steps;
                 if (batch_.live(lane)) {
-                    if (src_[lane] != asked) {
-                        asked = src_[lane];
-                        cut = asked->cut();
-                    }
-                    if (cut >= 0 && cut < cap) cap = cut;
+                    const long at = cut_of(lane);
+                    if (at >= 0 && at < cap) cap = at;
                     const long every = every_of_[lane];
                     if (every > 0) {
                         const long to = every - batch_.steps(lane) % every;
@@ -394,16 +398,13 @@ public:
                 else if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                 freed.push_back(lane);  // ended, or reached the cut (the cap above)
             }
-            // Droplets past their group's cut as it is now (ends above may have lowered it) are
-            // not needed.
+            // Droplets past their group's cut as it is now (ends above may have lowered it, so
+            // every source is asked again) are not needed.
             asked = nullptr;
             for (int lane = 0; lane < L_; ++lane) {
                 if (!batch_.live(lane) || batch_.stop(lane) != 0) continue;
-                if (src_[lane] != asked) {
-                    asked = src_[lane];
-                    cut = asked->cut();
-                }
-                if (cut >= 0 && batch_.steps(lane) >= cut) {
+                const long at = cut_of(lane);
+                if (at >= 0 && batch_.steps(lane) >= at) {
                     freed.push_back(lane);
                     if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                 }
@@ -930,10 +931,13 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
     // that share blocks, whose blocks refill their lanes from the feed's groups in turn.
     // Mixing media costs the lanes of a block their shared grid in cache: the default search,
     // whose groups fill blocks, ran 1.026 times as long with every group in one feed.
-    std::vector<std::unique_ptr<Feed>> feeds;
-    std::vector<const MediumRun*> feed_base;
-    std::vector<std::size_t> feed_live;
-    std::vector<bool> feed_shared;
+    struct FeedPlan {
+        std::unique_ptr<Feed> feed;
+        const MediumRun* base;  // its first group's run
+        std::size_t live;       // droplets that will run
+        bool shared;            // small groups' (otherwise one group's own)
+    };
+    std::vector<FeedPlan> feeds;
     for (std::size_t g = 0; g < G; ++g) {
         GroupSource* src = sources[g].get();
         const std::size_t n = groups[g].x0s.size();
@@ -950,28 +954,25 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         const MediumRun* mr = runs[g].get();
         const bool own = src->to_run() >= static_cast<std::size_t>(mr->widest);
         std::size_t f = 0;
-        while (!own && f < feeds.size() && !(feed_shared[f] && feed_base[f]->shares_blocks_with(*mr))) ++f;
+        while (!own && f < feeds.size() && !(feeds[f].shared && feeds[f].base->shares_blocks_with(*mr))) ++f;
         if (own || f == feeds.size()) {
             f = feeds.size();
-            feed_shared.push_back(!own);
-            feeds.push_back(std::make_unique<Feed>());
-            feed_base.push_back(mr);
-            feed_live.push_back(0);
+            feeds.push_back({std::make_unique<Feed>(), mr, 0, !own});
         }
-        feeds[f]->add(src, mr);
-        feed_live[f] += src->to_run();  // a resumed group's recorded results take no lane
+        feeds[f].feed->add(src, mr);
+        feeds[f].live += src->to_run();  // a resumed group's recorded results take no lane
     }
     // As many blocks per feed as simulate_droplets would make for its droplets that will run,
     // but for a shared feed one per thread while its droplets fill their lanes (the few
     // droplets of each of its groups would otherwise start on one thread).
     const std::size_t T = static_cast<std::size_t>(std::max(1, threads));
-    for (std::size_t f = 0; f < feeds.size(); ++f) {
-        const MediumRun* mr = feed_base[f];
-        Feed* feed = feeds[f].get();
+    for (const FeedPlan& plan : feeds) {
+        const MediumRun* mr = plan.base;
+        Feed* feed = plan.feed.get();
         const std::size_t W = static_cast<std::size_t>(mr->widest), per_block = kStartsPerLane * W;
-        const std::size_t live = std::max<std::size_t>(1, feed_live[f]);
+        const std::size_t live = std::max<std::size_t>(1, plan.live);
         std::size_t blocks = (live + per_block - 1) / per_block;
-        if (feed_shared[f]) blocks = std::min((live + W - 1) / W, std::max(blocks, T));
+        if (plan.shared) blocks = std::min((live + W - 1) / W, std::max(blocks, T));
         blocks = std::max<std::size_t>(1, blocks);
         for (std::size_t b = 0; b < blocks; ++b)
             pool.run([feed, mr, live, blocks, pp = &pool] {
@@ -991,8 +992,8 @@ std::vector<DropletGroupResult> simulate_droplet_groups(std::span<const DropletG
         stats->droplets_cut += n.cut.load();
         stats->lane_steps += n.lane_steps.load();
         stats->droplet_steps += n.droplet_steps.load();
-        for (std::size_t f = 0; f < feeds.size(); ++f)
-            if (feeds[f]->size() > 1) stats->groups_shared += static_cast<long>(feeds[f]->size());
+        for (const FeedPlan& plan : feeds)
+            if (plan.feed->size() > 1) stats->groups_shared += static_cast<long>(plan.feed->size());
     }
     return out;
 }
