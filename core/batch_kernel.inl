@@ -60,7 +60,9 @@
 //   gathered every point's cell and entries lane by lane;
 // - compute_forces' gravity, springs and area in one pass (spring_row);
 // - the flagged lanes' grid cells in a vector loop (kCellsAtOnce), so that the scalar path of a
-//   flagged lane starts from its cell's candidate range.
+//   flagged lane starts from its cell's candidate range;
+// - every row's prefilter before any scalar resolution (kRowsAtOnce), the resolutions back to
+//   back in a function of their own (resolve_rows), whose chain GCC keeps in registers.
 // Tried and slower here: carrying the constraint's shared point in registers over lane
 // blocks of 8 or 16 (a serial chain too short to hide the divider's latency), splitting the
 // passes into a position loop and a velocity loop, 64 lanes, testing a point's candidates
@@ -329,10 +331,71 @@ constexpr int kCellsAtOnce = 1;
 constexpr int kCellsAtOnce = 4;
 #endif
 
+// Point rows whose prefilter runs before any of their flagged points is resolved (a ring of up to
+// this many points: all of it). The scalar resolutions then run back to back, one lane's chain of
+// square root and divisions beside the next one's, rather than each between two rows of vector
+// loops. Time per point-step against resolving each row's points after its own prefilter
+// (BM_batch, AVX-512, 32 lanes, one thread, 6 alternating rounds): 0.955-0.996 at 45 grains and
+// 0.952-0.983 at 284; 8 rows (3 rounds) 0.98-0.99 and 0.98-1.00, 4 rows 1.00 and 1.01-1.03;
+// AVX2 (2 rounds) 0.96 and 0.99.
+constexpr int kRowsAtOnce = 32;
+
+// The flagged points of rows [i0, i0 + rows) (hits: one lane mask per row), resolved one after
+// another: independent of each other (a point's resolution reads and writes that point alone,
+// and touched only gains ones), so the order across points does not matter; within a point it
+// is the list's. A function of its own, not inlined: inside collisions() GCC kept the scalar
+// chain's values in memory, beside the vector loops' constants.
+template <int L, bool Mixed>
+__attribute__((noinline)) void resolve_rows(const BatchConstants& c, const BatchLanes& b, const BatchMedium& one,
+                                            int i0, int rows, const std::uint32_t* hits, std::uint32_t many,
+                                            const double* xw_rows, const int* cell_rows) {
+    const bool use_grid = c.use_grid;
+    const double k_pen = c.k_pen, y_lo = c.y_lo, y_hi = c.y_hi;
+    const double inv_cell_w = c.inv_cell_w, inv_cell_h = c.inv_cell_h;
+    const int gnx = c.nx, gny = c.ny;
+    std::uint8_t* __restrict touched = b.touched;
+    const int* __restrict touched_row = b.touched_row;
+    for (int r = 0; r < rows; ++r) {
+        const int i = i0 + r;
+        double* __restrict x = b.x + i * L;
+        double* __restrict y = b.y + i * L;
+        double* __restrict vx = b.vx + i * L;
+        double* __restrict vy = b.vy + i * L;
+        double* __restrict px = b.px + i * L;
+        double* __restrict py = b.py + i * L;
+        const double* __restrict xw = xw_rows + r * L;
+        const int* __restrict cell = cell_rows + r * L;
+        const bool cells = many >> r & 1u;
+        std::uint32_t hit = hits[r];
+        while (hit) {
+            const int l = __builtin_ctz(hit);
+            hit &= hit - 1;
+            const double xl = x[l], yl = y[l], xwl = xw[l];
+            const BatchMedium& md = Mixed ? *b.medium[l] : one;
+            int e = 0, end = md.n_entries;  // brute force: every entry
+            if (use_grid) {
+                const int k = cells ? cell[l] : grid_cell(xwl, yl, y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
+                if (k < 0) continue;
+                e = md.cell_start[k];
+                end = md.cell_start[k + 1];
+            }
+            if (e == end) continue;
+            LanePoint q{xl, yl, xwl, vx[l], vy[l], 0.0, 0.0};
+            resolve_lane(md.ex, md.ey, md.er, md.er2, md.eg, e, end, k_pen, q, touched + touched_row[l]);
+            x[l] = q.x;
+            y[l] = q.y;
+            vx[l] = q.vx;
+            vy[l] = q.vy;
+            px[l] = q.px;
+            py[l] = q.py;
+        }
+    }
+}
+
 // Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
 // (nothing moves it between tests), so it needs no further work; only the lanes whose point
 // starts inside some grain resolve their GrainGrid candidates in list order, scalar, exactly
-// as resolve_point. Which lanes those are is decided for all lanes at once, by the prefilter:
+// as resolve_point, after the prefilter of every row (resolve_rows). Which lanes those are is decided for all lanes at once, by the prefilter:
 // a point outside its lane's box, or inside an entry of its lane's list, is flagged; every
 // point resolve_point would move is (see rebuild_list), and a flagged point that is in no
 // grain just resolves nothing. The lists are plain rows of [entry * L + lane],
@@ -357,14 +420,10 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     const double* __restrict lx = b.scratch + kScratchList * L;
     const double* __restrict ly = lx + kNeighbourCap * L;
     const double* __restrict lr2 = ly + kNeighbourCap * L;
-    double* __restrict xw = b.scratch;  // x in the [0, W) frame
     double* __restrict flag = b.scratch + 6 * L;
     double* __restrict out = b.scratch + 7 * L;
     int* __restrict group_k = b.iscratch + kScratchGroupK * L;
     const int* __restrict count = b.iscratch + kScratchCount * L;
-    int* __restrict cell = b.iscratch;  // grid_cell per lane
-    std::uint8_t* __restrict touched = b.touched;
-    const int* __restrict touched_row = b.touched_row;
     if (c.track_seen) {
         // The positions before collisions, whose cells pick the candidates, into the seen box
         // (a loop of its own: inside the point loop below it cost a third of the step).
@@ -386,86 +445,81 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
         }
     }
     std::uint32_t rebuild = 0;  // one bit per lane, L <= 32
-    for (int i = 0; i < n; ++i) {
-        double* __restrict x = b.x + i * L;
-        double* __restrict y = b.y + i * L;
-        double* __restrict vx = b.vx + i * L;
-        double* __restrict vy = b.vy + i * L;
-        double* __restrict px = b.px + i * L;
-        double* __restrict py = b.py + i * L;
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-            const double xl = x[l], yl = y[l];
-            xw[l] = periodic ? xl - W * std::floor(xl * inv_w) : xl;
-            const bool in_box = (xl >= bx0[l]) & (xl <= bx1[l]) & (yl >= by0[l]) & (yl <= by1[l]);
-            flag[l] = in_box ? 0.0 : 1.0;
-            out[l] = in_box ? 0.0 : 1.0;
-            px[l] = 0.0;
-            py[l] = 0.0;
-        }
-        for (int g = 0; g < L / G; ++g) {
-            const int kg = group_k[g];
-            const double* __restrict xg = xw + g * G;
-            const double* __restrict yg = y + g * G;
-            double* __restrict fg = flag + g * G;
-            for (int k = 0; k < kg; ++k) {
-                const double* __restrict qx = lx + k * L + g * G;
-                const double* __restrict qy = ly + k * L + g * G;
-                const double* __restrict qr2 = lr2 + k * L + g * G;
-#pragma omp simd
-                for (int l = 0; l < G; ++l) {
-                    const double dx = xg[l] - qx[l], dy = yg[l] - qy[l];
-                    fg[l] = pick(dx * dx + dy * dy < qr2[l], 1.0, fg[l]);
-                }
-            }
-        }
-        std::uint32_t hit = 0, left = 0;
-#pragma omp simd reduction(| : hit, left)
-        for (int l = 0; l < L; ++l) {
-            hit |= (flag[l] != 0.0 ? 1u : 0u) << l;
-            left |= (out[l] != 0.0 ? 1u : 0u) << l;
-        }
-        rebuild |= left;
-        // Enough flagged lanes (kCellsAtOnce): every lane's cell in one vector loop.
-        const bool many = use_grid && __builtin_popcount(hit) >= kCellsAtOnce;
-        if (many) {
-#pragma omp simd
-            for (int l = 0; l < L; ++l)
-                cell[l] = grid_cell(xw[l], y[l], y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
-        }
-        while (hit) {
-            const int l = __builtin_ctz(hit);
-            hit &= hit - 1;
-            const double xl = x[l], yl = y[l], xwl = xw[l];
-            const BatchMedium& md = Mixed ? *b.medium[l] : one;
-            int e = 0, end = md.n_entries;  // brute force: every entry
-            if (use_grid) {
-                const int k = many ? cell[l] : grid_cell(xwl, yl, y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
-                if (k < 0) continue;
-                e = md.cell_start[k];
-                end = md.cell_start[k + 1];
-            }
-            if (e == end) continue;
-            LanePoint q{xl, yl, xwl, vx[l], vy[l], 0.0, 0.0};
-            resolve_lane(md.ex, md.ey, md.er, md.er2, md.eg, e, end, k_pen, q, touched + touched_row[l]);
-            x[l] = q.x;
-            y[l] = q.y;
-            vx[l] = q.vx;
-            vy[l] = q.vy;
-            px[l] = q.px;
-            py[l] = q.py;
-        }
-        if (!periodic) {
+    constexpr int R = kRowsAtOnce;
+    alignas(64) double xw_rows[R * L];  // x in the [0, W) frame
+    alignas(64) int cell_rows[R * L];   // grid_cell per lane, where the row computed them
+    std::uint32_t hits[R];
+    std::uint32_t many = 0;  // one bit per row: cell_rows holds its cells
+    for (int i0 = 0; i0 < n; i0 += R) {
+        const int rows = n - i0 < R ? n - i0 : R;
+        for (int r = 0; r < rows; ++r) {
+            const int i = i0 + r;
+            const double* __restrict x = b.x + i * L;
+            const double* __restrict y = b.y + i * L;
+            double* __restrict px = b.px + i * L;
+            double* __restrict py = b.py + i * L;
+            double* __restrict xw = xw_rows + r * L;
 #pragma omp simd
             for (int l = 0; l < L; ++l) {
-                const double xl = x[l], p0 = px[l];
-                const bool left = xl < 0.0, right = (xl > W) & !left;
-                const double pl = p0 + k_pen * -xl, pr = p0 - k_pen * (xl - W);
-                px[l] = pick(left, pl, pick(right, pr, p0));
-                x[l] = pick(left, 0.0, pick(right, W, xl));
-                const double v = vx[l];
-                const bool flip = (left & (v < 0.0)) | (right & (v > 0.0));
-                vx[l] = pick(flip, -v, v);
+                const double xl = x[l], yl = y[l];
+                xw[l] = periodic ? xl - W * std::floor(xl * inv_w) : xl;
+                const bool in_box = (xl >= bx0[l]) & (xl <= bx1[l]) & (yl >= by0[l]) & (yl <= by1[l]);
+                flag[l] = in_box ? 0.0 : 1.0;
+                out[l] = in_box ? 0.0 : 1.0;
+                px[l] = 0.0;
+                py[l] = 0.0;
+            }
+            for (int g = 0; g < L / G; ++g) {
+                const int kg = group_k[g];
+                const double* __restrict xg = xw + g * G;
+                const double* __restrict yg = y + g * G;
+                double* __restrict fg = flag + g * G;
+                for (int k = 0; k < kg; ++k) {
+                    const double* __restrict qx = lx + k * L + g * G;
+                    const double* __restrict qy = ly + k * L + g * G;
+                    const double* __restrict qr2 = lr2 + k * L + g * G;
+#pragma omp simd
+                    for (int l = 0; l < G; ++l) {
+                        const double dx = xg[l] - qx[l], dy = yg[l] - qy[l];
+                        fg[l] = pick(dx * dx + dy * dy < qr2[l], 1.0, fg[l]);
+                    }
+                }
+            }
+            std::uint32_t hit = 0, left = 0;
+#pragma omp simd reduction(| : hit, left)
+            for (int l = 0; l < L; ++l) {
+                hit |= (flag[l] != 0.0 ? 1u : 0u) << l;
+                left |= (out[l] != 0.0 ? 1u : 0u) << l;
+            }
+            rebuild |= left;
+            hits[r] = hit;
+            // Enough flagged lanes (kCellsAtOnce): every lane's cell in one vector loop.
+            if (use_grid && __builtin_popcount(hit) >= kCellsAtOnce) {
+                many |= 1u << r;
+                int* __restrict cell = cell_rows + r * L;
+#pragma omp simd
+                for (int l = 0; l < L; ++l)
+                    cell[l] = grid_cell(xw[l], y[l], y_lo, y_hi, inv_cell_w, inv_cell_h, gnx, gny);
+            }
+        }
+        resolve_rows<L, Mixed>(c, b, one, i0, rows, hits, many, xw_rows, cell_rows);
+        many = 0;
+        if (!periodic) {
+            for (int i = i0; i < i0 + rows; ++i) {
+                double* __restrict x = b.x + i * L;
+                double* __restrict vx = b.vx + i * L;
+                double* __restrict px = b.px + i * L;
+#pragma omp simd
+                for (int l = 0; l < L; ++l) {
+                    const double xl = x[l], p0 = px[l];
+                    const bool left = xl < 0.0, right = (xl > W) & !left;
+                    const double pl = p0 + k_pen * -xl, pr = p0 - k_pen * (xl - W);
+                    px[l] = pick(left, pl, pick(right, pr, p0));
+                    x[l] = pick(left, 0.0, pick(right, W, xl));
+                    const double v = vx[l];
+                    const bool flip = (left & (v < 0.0)) | (right & (v > 0.0));
+                    vx[l] = pick(flip, -v, v);
+                }
             }
         }
     }

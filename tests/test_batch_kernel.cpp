@@ -138,6 +138,11 @@ std::vector<Scene> scenes() {
         s.push_back(
             {"np = 13, clamped pressure", test::random_medium(0.6, 2), p, spread(9, 0.1, 0.9), {}});
     }
+    {
+        SimParams p;
+        p.np = 40;  // more points than the collisions' rows at once (kRowsAtOnce): two chunks
+        s.push_back({"np = 40", test::random_medium(0.6, 3, 0.03), p, spread(8, 0.1, 0.9), {}});
+    }
     s.push_back({"no grains", Medium{}, SimParams{}, spread(9, 0.1, 0.9), {}});
     {
         // A lattice of tiny grains, 0.01 apart in a band: a droplet's box holds far more
@@ -240,6 +245,9 @@ TEST(BatchKernel, ScenesCoverWhatTheyClaim) {
         }
         if (sc.name == "time cap, sampled path, S0") {
             EXPECT_GT(count(Status::stuck, "time cap"), 0);
+        }
+        if (sc.name == "np = 40") {
+            for (const DropletResult& d : r) EXPECT_FALSE(d.touched_grains.empty()) << d.x0;
         }
         if (sc.name == "np = 13, clamped pressure") {
             for (const DropletResult& d : r) EXPECT_GT(d.pressure_clamps, 0);
