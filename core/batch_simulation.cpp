@@ -313,7 +313,7 @@ public:
     Block(const MediumRun& base, int lanes, Feed& feed)
         : base_(base), feed_(feed), L_(lanes), batch_(base.p.np, lanes), stride_(base.grains + 1),
           touched_((static_cast<std::size_t>(lanes) + 1) * stride_, 0), row_(lanes), row_offset_(lanes),
-          start_(lanes, 0), src_(lanes, nullptr), every_of_(lanes, 0), mr_(lanes, &base), med_(lanes, &base.med), cap_(lanes, 0.0),
+          origin_(lanes, LaneOrigin{0, nullptr, 0, &base}), med_(lanes, &base.med), cap_(lanes, 0.0),
           every_(base.opt.record_path ? 0 : base.opt.path_every), lane_path_(every_ > 0 ? lanes : 0) {
         init_neighbour_lists(batch_.lanes_view());
         for (int lane = 0; lane < L_; ++lane) row_[lane] = idle_row();
@@ -349,8 +349,8 @@ public:
             const StartSource* asked = nullptr;
             long cut = -1;
             const auto cut_of = [&](int lane) {
-                if (src_[lane] != asked) {
-                    asked = src_[lane];
+                if (origin_[lane].src != asked) {
+                    asked = origin_[lane].src;
                     cut = asked->cut();
                 }
                 return cut;
@@ -358,11 +358,11 @@ public:
             long next = 0;
             bool seen = false;
             for (int lane = 0; lane < L_; ++lane) {
-                long cap = mr_[lane]->max_steps;
+                long cap = origin_[lane].mr->max_steps;
                 if (batch_.live(lane)) {
                     const long at = cut_of(lane);
                     if (at >= 0 && at < cap) cap = at;
-                    const long every = every_of_[lane];
+                    const long every = origin_[lane].every;
                     if (every > 0) {
                         const long to = every - batch_.steps(lane) % every;
                         next = seen ? std::min(next, to) : to;
@@ -390,11 +390,11 @@ public:
                     lane_path_[lane].push_back(
                         {static_cast<double>(s) * base_.p.dt, batch_.sample_x(lane), batch_.sample_y(lane)});
                 if (code == 0) {
-                    const long every = every_of_[lane];
+                    const long every = origin_[lane].every;
                     if (every > 0 && s % every == 0) snapshot(lane);
                     continue;
                 }
-                if (!(code == static_cast<int>(Stop::time_cap) && s < mr_[lane]->max_steps)) finish(lane);
+                if (!(code == static_cast<int>(Stop::time_cap) && s < origin_[lane].mr->max_steps)) finish(lane);
                 else if (splitter) splitter->counters().cut.fetch_add(1, std::memory_order_relaxed);
                 freed.push_back(lane);  // ended, or reached the cut (the cap above)
             }
@@ -441,7 +441,7 @@ private:
     // The lane's droplet is now of 'mr's medium (its list emptied if it was of another).
     void set_medium(int lane, const MediumRun* mr) {
         if (med_[lane] != &mr->med) empty_neighbour_list(batch_.lanes_view(), lane);
-        mr_[lane] = mr;
+        origin_[lane].mr = mr;
         med_[lane] = &mr->med;
     }
 
@@ -460,9 +460,9 @@ private:
                 src->ended(k, DropletResult(*from->from->result));
                 continue;
             }
-            start_[lane] = k;
-            src_[lane] = src;
-            every_of_[lane] = src->record_every();
+            origin_[lane].start = k;
+            origin_[lane].src = src;
+            origin_[lane].every = src->record_every();
             set_medium(lane, mr);
             row_[lane] = r;
             std::uint8_t* touched = touched_.data() + static_cast<std::size_t>(r) * stride_;
@@ -490,7 +490,7 @@ private:
         std::memcpy(touched, d.touched.data() + j * grains, grains);
         touched[grains] = 0;
         if (every_ > 0) lane_path_[lane].assign(d.path.begin(), d.path.begin() + static_cast<long>(d.path_points[j]));
-        src_[lane]->resumed(start_[lane], d.steps[j]);
+        origin_[lane].src->resumed(origin_[lane].start, d.steps[j]);
         if (!rec) return;
         rec->steps.assign(d.steps.begin(), d.steps.begin() + static_cast<long>(j) + 1);
         rec->state.assign(d.state.begin(), d.state.begin() + static_cast<long>((j + 1) * size));
@@ -503,7 +503,7 @@ private:
     // The lane's droplet as its recording's next snapshot (DropletRecording), and its seen box
     // emptied for the next interval.
     void snapshot(int lane) {
-        DropletRecording* rec = src_[lane]->recording(start_[lane]);
+        DropletRecording* rec = origin_[lane].src->recording(origin_[lane].start);
         if (!rec) return;
         rec->steps.push_back(batch_.steps(lane));
         const std::size_t size = DropletBatch::saved_lane_size(base_.p.np), at = rec->state.size();
@@ -526,14 +526,14 @@ private:
     void idle(int lane, int copy_of) {
         batch_.copy_lane(lane, batch_, copy_of);
         batch_.set_live(lane, false);
-        set_medium(lane, mr_[copy_of]);
+        set_medium(lane, origin_[copy_of].mr);
         row_[lane] = idle_row();
     }
 
     void finish(int lane) {
-        const std::size_t k = start_[lane];
-        StartSource& src = *src_[lane];
-        const MediumRun& mr = *mr_[lane];
+        const std::size_t k = origin_[lane].start;
+        StartSource& src = *origin_[lane].src;
+        const MediumRun& mr = *origin_[lane].mr;
         DropletResult res;
         res.x0 = src.x0(k);
         res.reference_area = mr.opt.reference_area;
@@ -561,10 +561,7 @@ private:
     void move_lane(Block& b, int to, int from) {
         b.batch_.copy_lane(to, batch_, from);
         if (every_ > 0) b.lane_path_[to] = std::move(lane_path_[from]);
-        b.start_[to] = start_[from];
-        b.src_[to] = src_[from];
-        b.every_of_[to] = every_of_[from];
-        b.mr_[to] = mr_[from];
+        b.origin_[to] = origin_[from];
         b.med_[to] = med_[from];
         b.row_[to] = to;
         std::memcpy(b.touched_.data() + static_cast<std::size_t>(to) * stride_,
@@ -577,10 +574,7 @@ private:
         DropletBatch nb(base_.p.np, narrow);
         init_neighbour_lists(nb.lanes_view());
         std::vector<int> nrow(static_cast<std::size_t>(narrow), idle_row());
-        std::vector<std::size_t> nstart(static_cast<std::size_t>(narrow), 0);
-        std::vector<StartSource*> nsrc(static_cast<std::size_t>(narrow), nullptr);
-        std::vector<long> nevery(static_cast<std::size_t>(narrow), 0);
-        std::vector<const MediumRun*> nmr(static_cast<std::size_t>(narrow), &base_);
+        std::vector<LaneOrigin> norigin(static_cast<std::size_t>(narrow), LaneOrigin{0, nullptr, 0, &base_});
         std::vector<const BatchMedium*> nmed(static_cast<std::size_t>(narrow), &base_.med);
         std::vector<std::vector<PathPoint>> npath(every_ > 0 ? static_cast<std::size_t>(narrow) : 0);
         int k = 0;
@@ -589,25 +583,19 @@ private:
             nb.copy_lane(k, batch_, lane);
             if (every_ > 0) npath[k] = std::move(lane_path_[lane]);
             nrow[k] = row_[lane];
-            nstart[k] = start_[lane];
-            nsrc[k] = src_[lane];
-            nevery[k] = every_of_[lane];
-            nmr[k] = mr_[lane];
+            norigin[k] = origin_[lane];
             nmed[k] = med_[lane];
             ++k;
         }
         for (int lane = k; lane < narrow; ++lane) {
             nb.copy_lane(lane, nb, 0);
             nb.set_live(lane, false);
-            nmr[lane] = nmr[0];
+            norigin[lane].mr = norigin[0].mr;
             nmed[lane] = nmed[0];
         }
         batch_ = std::move(nb);
         row_ = std::move(nrow);
-        start_ = std::move(nstart);
-        src_ = std::move(nsrc);
-        every_of_ = std::move(nevery);
-        mr_ = std::move(nmr);
+        origin_ = std::move(norigin);
         med_ = std::move(nmed);
         lane_path_ = std::move(npath);
         row_offset_.resize(static_cast<std::size_t>(narrow));
@@ -640,12 +628,16 @@ private:
     // touched rows: one per lane of the first (widest) block, plus one for idle lanes (the last)
     std::vector<std::uint8_t> touched_;
     std::vector<int> row_, row_offset_;
-    // Per lane: its start's index in its source, the source and its record_every(), the
-    // medium's run and broadphase, and the time cap of the next kernel call (BatchLanes::cap).
-    std::vector<std::size_t> start_;
-    std::vector<StartSource*> src_;
-    std::vector<long> every_of_;
-    std::vector<const MediumRun*> mr_;
+    // Per lane: where its droplet comes from; its medium's broadphase (&origin_[lane].mr->med,
+    // in the array the kernel reads, BatchLanes::medium); the time cap of the next kernel call
+    // (BatchLanes::cap).
+    struct LaneOrigin {
+        std::size_t start;     // the start's index in its source
+        StartSource* src;
+        long every;            // src->record_every()
+        const MediumRun* mr;   // the medium's run
+    };
+    std::vector<LaneOrigin> origin_;
     std::vector<const BatchMedium*> med_;
     std::vector<double> cap_;
     // The compact path of each lane's droplet (SimOptions::path_every), as simulate_droplet's.
