@@ -449,9 +449,9 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     alignas(64) double xw_rows[R * L];  // x in the [0, W) frame
     alignas(64) int cell_rows[R * L];   // grid_cell per lane, where the row computed them
     std::uint32_t hits[R];
-    std::uint32_t many = 0;  // one bit per row: cell_rows holds its cells
     for (int i0 = 0; i0 < n; i0 += R) {
         const int rows = n - i0 < R ? n - i0 : R;
+        std::uint32_t many = 0;  // one bit per row: cell_rows holds its cells
         for (int r = 0; r < rows; ++r) {
             const int i = i0 + r;
             const double* __restrict x = b.x + i * L;
@@ -503,7 +503,6 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
             }
         }
         resolve_rows<L, Mixed>(c, b, one, i0, rows, hits, many, xw_rows, cell_rows);
-        many = 0;
         if (!periodic) {
             for (int i = i0; i < i0 + rows; ++i) {
                 double* __restrict x = b.x + i * L;
