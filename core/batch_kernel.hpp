@@ -98,19 +98,26 @@ struct BatchLanes {
     int* iscratch;    // kBatchScratchInts * lanes ints for the kernel
 };
 
-// Scratch layout. Doubles, in rows of 'lanes': 0-7 the kernel's temporaries, then per lane
-// its prefilter box (x0, x1, y0, y1) and list: entry k's x, y and r2 in rows
-// kScratchList + k, + kNeighbourCap + k, + 2 kNeighbourCap + k. Ints, in rows of 'lanes': 0-3
-// temporaries, then per lane its list length and per block of 8 lanes the longest of theirs.
+// Scratch layout. Doubles, in rows of 'lanes': the kernel's per-lane temporaries (the rows
+// below), then per lane its prefilter box (x0, x1, y0, y1) and list: entry k's x, y and r2 in
+// rows kScratchList + k, + kNeighbourCap + k, + 2 kNeighbourCap + k. Ints, in rows of 'lanes':
+// per lane its list length, and per block of 8 lanes the longest of theirs.
 // The driver empties every list (init_neighbour_lists in core/batch_simulation.cpp) before a
 // block's first step.
 inline constexpr int kNeighbourCap = 32;
-inline constexpr int kScratchBox = 8;
-inline constexpr int kScratchList = 12;
+inline constexpr int kScratchArea = 0;     // forces: the enclosed area, read by the measurements
+inline constexpr int kScratchClamped = 1;  // ... whether the pressure's area was clamped
+inline constexpr int kScratchHalfP = 2;    // ... half the pressure
+inline constexpr int kScratchComX = 3;     // measurements: the centre of mass
+inline constexpr int kScratchComY = 4;
+inline constexpr int kScratchFlag = 5;     // collisions: the prefilter's flag of a row
+inline constexpr int kScratchOut = 6;      // ... the row's points outside their box
+inline constexpr int kScratchBox = 7;
+inline constexpr int kScratchList = 11;
 inline constexpr int kBatchScratchDoubles = kScratchList + 3 * kNeighbourCap;
-inline constexpr int kScratchCount = 4;
-inline constexpr int kScratchGroupK = 5;
-inline constexpr int kBatchScratchInts = 6;
+inline constexpr int kScratchCount = 0;
+inline constexpr int kScratchGroupK = 1;
+inline constexpr int kBatchScratchInts = 2;
 
 // Advances every lane by whole steps until at least one live lane's droplet stops (its code
 // in stop[lane]), or by call_steps steps; returns the number of steps taken. Needs at least one live lane.

@@ -29,26 +29,18 @@
 // Intermediate values computed for lanes that the scalar code would not compute (a sqrt of
 // zero, a division by zero) are never selected.
 //
-// Where the time goes (AVX2 on an AMD EPYC of the Zen 3 family, 32 lanes, one thread, 200
-// droplets, rdtsc around each phase and callgrind): the constraint passes about half of a
-// step at 45 grains and over 40% at 284. They take about 1.6 times the divider's own time
-// (a sqrt and a division per spring and lane, the passes a serial chain per lane); what
-// keeps them from it is the instruction count per vector and spring (about 54), not memory
-// (the same speed with 16 lanes, whose arrays fit in L1). Nor can they skip the divider where
-// a spring is slack: it is stretched past lmax (over) in 92% of spring-lanes, and in 99.2% of
-// blocks of 8 at least one lane is (BM_batch at 45 and 284 grains, every pass alike; counted
-// with temporary instrumentation). Collisions come next: at 284 grains
-// about 30% of point-steps start inside a grain and take the scalar resolve, whose scalar sqrt
-// and two divisions are about half its cost. On AVX-512 (an AMD EPYC with it, 32 lanes, one
-// thread, BM_batch, rdtsc around the step, the collisions and the scalar resolutions; the
-// timers' own cost, about 5% of a step, included) the collisions take 41% of a step at 45
-// grains and 61% at 284, the scalar resolutions 25% and 45%, for 5.4% and 27.7% of the
-// point-lanes flagged: 20 to 45 ns per flagged lane, far more than its arithmetic, so
-// mispredicted branches (which lanes, which candidates, which way) are the likely rest.
-// Since the vector cells (kCellsAtOnce), with rdtsc around every phase (their cost included):
-// at 45 grains constraints 40%, collisions 41% (the scalar resolutions 15%, the list tests 6%,
-// the cells 6%, rebuilding lists 4%), forces 9%, measurements 7%; at 284 grains constraints 31%,
-// collisions 56% (scalar 31%, list tests 10%, cells 4%, rebuilds 3%), forces 7%.
+// Where the time goes (AVX-512 on an AMD EPYC of the Zen 5 family, 32 lanes, one thread,
+// BM_batch, rdtsc around every phase, the timers' cost included): at 45 grains the constraint
+// passes take 43% of a step, the collisions 36% (of it the scalar resolutions 12%), forces 10%,
+// measurements 7%, the kicks and drift 3%; at 284 grains constraints 32%, collisions 53%
+// (the scalar resolutions 31%), forces 7%, measurements 5%. The constraint passes are bound by
+// the divider (a square root and a division per spring and lane, the passes a serial chain per
+// lane; GCC's loop is the arithmetic, the loads and stores and one mask, nothing else), and
+// cannot skip it where a spring is slack: a spring is stretched past lmax (over) in 92% of
+// spring-lanes, and in 99.2% of blocks of 8 at least one lane is (every pass alike; counted
+// with temporary instrumentation). At 284 grains about 28% of point-lanes are flagged and take
+// the scalar resolution, about 14 ns per flagged lane: its square root and two divisions in a
+// chain, and the branches on which candidates a point is in.
 // Two variants of the scalar resolution measured slower at 284 grains: each cell's candidates
 // in 4-entry groups tested into a bit mask (padded with entries nothing is inside: 12.6 ->
 // 15.9 ns), and an entry's x, y, r2 and r side by side in one array (12.6 -> 13.1 ns).
@@ -420,8 +412,8 @@ void collisions(const BatchConstants& c, const BatchLanes& b) {
     const double* __restrict lx = b.scratch + kScratchList * L;
     const double* __restrict ly = lx + kNeighbourCap * L;
     const double* __restrict lr2 = ly + kNeighbourCap * L;
-    double* __restrict flag = b.scratch + 6 * L;
-    double* __restrict out = b.scratch + 7 * L;
+    double* __restrict flag = b.scratch + kScratchFlag * L;
+    double* __restrict out = b.scratch + kScratchOut * L;
     int* __restrict group_k = b.iscratch + kScratchGroupK * L;
     const int* __restrict count = b.iscratch + kScratchCount * L;
     if (c.track_seen) {
@@ -592,9 +584,9 @@ void forces(const BatchConstants& c, const BatchLanes& b) {
     const int n = c.np;  // at least 3 (SimParams::validate)
     const double nRT = c.nRT;
     const double floor_area = c.floor_area;
-    double* __restrict area = b.scratch + 1 * L;
-    double* __restrict clamped = b.scratch + 2 * L;
-    double* __restrict half_p = b.scratch + 3 * L;
+    double* __restrict area = b.scratch + kScratchArea * L;
+    double* __restrict clamped = b.scratch + kScratchClamped * L;
+    double* __restrict half_p = b.scratch + kScratchHalfP * L;
 #pragma omp simd
     for (int l = 0; l < L; ++l) area[l] = 0.0;
     spring_row<L, true, false>(c, b, 0, 1, area);
@@ -666,10 +658,10 @@ inline double clipped_length_select(double ax, double ay, double bx, double by, 
 template <int L>
 int measure(const BatchConstants& c, const BatchLanes& b) {
     const int n = c.np;
-    double* __restrict comx = b.scratch + 4 * L;
-    double* __restrict comy = b.scratch + 5 * L;
-    const double* __restrict area = b.scratch + 1 * L;
-    const double* __restrict clamped = b.scratch + 2 * L;
+    double* __restrict comx = b.scratch + kScratchComX * L;
+    double* __restrict comy = b.scratch + kScratchComY * L;
+    const double* __restrict area = b.scratch + kScratchArea * L;
+    const double* __restrict clamped = b.scratch + kScratchClamped * L;
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
         comx[l] = 0.0;

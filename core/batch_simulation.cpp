@@ -98,7 +98,7 @@ void init_neighbour_lists(BatchLanes& v) {
         const bool r2_row = k >= 2 * kNeighbourCap * L;
         v.scratch[kScratchList * L + k] = r2_row ? -1.0 : 0.0;
     }
-    for (int k = 0; k < 2 * L; ++k) v.iscratch[kScratchCount * L + k] = 0;
+    for (int k = 0; k < kBatchScratchInts * L; ++k) v.iscratch[k] = 0;
 }
 
 // The narrowest of 8, 16, 32 that holds n droplets, at most 'widest'.

@@ -217,6 +217,11 @@ void RampSearch::run(Evaluator& ev, std::uint64_t seed) {
             }
         };
         // Phase 2: accept-if-better over the ramp parameters of elite number 'el' (its streams).
+        // Its candidates do not resume from the refined layout's droplets (Evaluator::moves_of):
+        // a move perturbs every ramp parameter, so nearly every grain moves and a droplet meets a
+        // changed grain where it meets its first grain. Measured on 800 refinement evaluations of
+        // the default medium (one thread, 3 alternating pairs): 2.5% of the lane steps resumed,
+        // and the recording made the run 1.05 times as long.
         const auto refine = [&](std::uint64_t el, Ramps cur) {
             const RampBox box = ramp_box(cur.count, base.domain.width, height);
             double step = s_.step;
