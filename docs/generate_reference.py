@@ -126,8 +126,11 @@ def note(where):
 
 
 def options_table(options):
-    return table(["flag", "type", "default", "what it does"],
-                 [[code(o["flag"]), o["type"], o["default"], o["doc"]] for o in options])
+    """Flags and positional arguments (in capitals); a required one says so where its default
+    would be ("required" and "positional" are optional in a listing: absent, false)."""
+    return table(["flag or argument", "type", "default", "what it does"],
+                 [[code(o["flag"]), o["type"], "required" if o.get("required") else o["default"], o["doc"]]
+                  for o in options])
 
 
 def cli_page(listing, where):

@@ -1,6 +1,7 @@
 // droptort optimizers [NAME] and droptort reference: what the registry, the settings tables,
 // the record schema and the command line itself say about themselves, for people (a listing)
 // and for the generated documentation (--json).
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -43,23 +44,28 @@ void print_spec(const OptimizerSpec& s) {
     }
 }
 
+// A flag by its names; a positional argument by its name in capitals, as --help shows it.
 nlohmann::json option_json(const CLI::Option* o) {
     std::string flag;
     for (const std::string& n : o->get_lnames()) flag += (flag.empty() ? "--" : ", --") + n;
     for (const std::string& n : o->get_snames()) flag += (flag.empty() ? "-" : ", -") + n;
+    const bool positional = flag.empty();
+    if (positional)
+        for (const char ch : o->get_name()) flag += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     std::string type = o->get_type_name();
     if (o->get_expected_min() == 0) type = "flag";
     const std::string d = o->get_default_str();
     return {{"flag", flag},
             {"type", type},
             {"default", d.empty() ? nlohmann::json(nullptr) : nlohmann::json(d)},
-            {"doc", o->get_description()}};
+            {"doc", o->get_description()},
+            {"positional", positional},
+            {"required", o->get_required()}};
 }
 
 nlohmann::json options_json(const CLI::App* app) {
     nlohmann::json a = nlohmann::json::array();
     for (const CLI::Option* o : app->get_options()) {
-        if (o->get_lnames().empty() && o->get_snames().empty()) continue;  // positionals: none here
         if (o->get_lnames().size() == 1 && o->get_lnames()[0] == "help") continue;
         a.push_back(option_json(o));
     }

@@ -95,6 +95,16 @@ def test_every_flag_and_setting_of_the_sample_reaches_the_pages(tmp_path):
     assert "tests/python/fixtures/reference_sample.json" in pages["cli.md"]  # says where it came from
 
 
+def test_required_flags_and_positional_arguments_are_marked(tmp_path):
+    gen.main(["--json", SAMPLE, "--out", str(tmp_path)])
+    cli = sections(generated(tmp_path)["cli.md"])
+    out = table_row(cli["`droptort generate`"], "--out")
+    assert out is not None and "| required |" in out
+    name = table_row(cli["`droptort optimizers`"], "NAME")
+    assert name is not None and "| required |" not in name
+    assert "| required |" not in table_row(cli["`droptort search`"], "--time")
+
+
 def test_the_check_catches_a_flag_or_a_setting_the_pages_lost(tmp_path):
     gen.main(["--json", SAMPLE, "--out", str(tmp_path)])
     pages = generated(tmp_path)
