@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The main job: builds the droptort executable only (not the tests) and runs the default search,
-# `droptort search` without flags (its config is `droptort search --print-config`, committed as
-# experiments/configs/search-default.json), on the embedded default medium (overlapping grains,
+# The main job: builds the droptort executable only (not the tests) and runs the default search
+# (the config of `droptort search --print-config`, committed as
+# experiments/configs/search-default.json) on the embedded default medium (overlapping grains,
 # r = 0.05, porosity 0.7, seed 1), writing out/main/{config.json,best.json,best.png,accepted.png,
-# trace.csv} and printing the held-out robustness of the layout it found.
+# trace.csv,checkpoint.jsonl} and printing the held-out robustness of the layout it found.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh

@@ -136,7 +136,7 @@ class SearchResult:
     evaluations : int
         Evaluations the search made.
     stop_reason : str
-        ``"evaluations"``, ``"time"``, ``"target"`` or ``"interrupted"``.
+        ``"evaluations"``, ``"time"``, ``"target"``, ``"interrupted"`` or ``"error"``.
     best : dict
         The whole ``best.json``.
     trace : dict
