@@ -41,9 +41,13 @@
 // with temporary instrumentation). At 284 grains about 28% of point-lanes are flagged and take
 // the scalar resolution, about 14 ns per flagged lane: its square root and two divisions in a
 // chain, and the branches on which candidates a point is in.
-// Two variants of the scalar resolution measured slower at 284 grains: each cell's candidates
-// in 4-entry groups tested into a bit mask (padded with entries nothing is inside: 12.6 ->
-// 15.9 ns), and an entry's x, y, r2 and r side by side in one array (12.6 -> 13.1 ns).
+// Variants of the scalar resolution measured slower at 284 grains: each cell's candidates in
+// 4-entry groups tested into a bit mask (padded with entries nothing is inside: 12.6 -> 15.9
+// ns; again with the resolutions back to back, the cells unpadded and the mask taken from its
+// first hit, 3 alternating rounds: 12.5 -> 14.6 ns), and an entry's x, y, r2 and r side by side
+// in one array (12.6 -> 13.1 ns). A flagged point meets 3.3 candidates and 1.03 hits on average
+// there, and a droplet's neighbouring points tend to meet the same candidate, so the branches of
+// the plain loop predict well.
 // What changed for speed, each bit-identical by the rules above:
 // - pick instead of ?: on stored values: AVX2 had turned the constraint and spring loops'
 //   selects into masked stores, which held the constraint passes at a quarter of the
