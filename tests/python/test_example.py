@@ -1,7 +1,11 @@
-"""The example script runs end to end (with a short search) and draws its pictures."""
+"""The example scripts run end to end and print what the tutorial quotes of them; the
+quickstart draws its pictures."""
 import os
+import re
 import subprocess
 import sys
+
+import pytest
 
 from conftest import BUILD, ROOT
 
@@ -17,6 +21,30 @@ def test_quickstart_example(droptort, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
     best = droptort.load(tmp_path / "best_medium.json")
     assert len(best) == 45
+
+
+def tutorial_example_runs():
+    """(command, quoted output) of every `python3 examples/NAME.py ...` the tutorial says printed
+    a ```text block."""
+    text = open(os.path.join(ROOT, "docs", "tutorial.md")).read()
+    pattern = r"`python3 (examples/\w+\.py[^`]*)`[^`]*?printed\s*```text\n(.*?)```"
+    return [(m.group(1).split(), m.group(2)) for m in re.finditer(pattern, text, re.S)]
+
+
+RUNS = tutorial_example_runs()
+
+
+def test_the_tutorial_quotes_both_example_scripts():
+    assert sorted(c[0] for c, _ in RUNS) == ["examples/custom_optimizer.py", "examples/scipy_differential_evolution.py"]
+
+
+@pytest.mark.parametrize("command,quoted", RUNS, ids=[c[0] for c, _ in RUNS])
+def test_an_example_script_prints_what_the_tutorial_quotes(droptort, tmp_path, command, quoted):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p), MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, os.path.join(ROOT, command[0]), *command[1:]], capture_output=True,
+                       text=True, env=env, cwd=str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines() == quoted.strip().splitlines()
 
 
 def test_cmake_install_component(tmp_path):
