@@ -47,6 +47,22 @@ def test_an_example_script_prints_what_the_tutorial_quotes(droptort, tmp_path, c
     assert p.stdout.strip().splitlines() == quoted.strip().splitlines()
 
 
+def test_the_readme_python_block_prints_what_its_comment_says(droptort, tmp_path):
+    """README.md's "Python in five lines", run as written: the two held-out means are the values
+    its comment quotes, rounded."""
+    text = open(os.path.join(ROOT, "README.md")).read()
+    block = re.search(r"## Python in five lines\s*```python\n(.*?)```", text, re.S).group(1)
+    quoted = re.search(r"print\(.*#\s*([0-9.]+)\.\.\.\s+([0-9.]+)\.\.\.", block).groups()
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p), MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True, env=env, cwd=str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    printed = p.stdout.split()
+    assert len(printed) == 2, p.stdout
+    for v, q in zip(printed, quoted):  # the comment's digits are the value rounded
+        assert abs(float(v) - float(q)) <= 0.5 * 10.0 ** -len(q.split(".")[1]), (printed, quoted)
+    assert (tmp_path / "best.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_cmake_install_component(tmp_path):
     """cmake --install --component python puts an importable package into site-packages."""
     stage = tmp_path / "stage"
