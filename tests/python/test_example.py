@@ -1,5 +1,5 @@
-"""The example scripts run end to end and print what the tutorial quotes of them; the
-quickstart draws its pictures."""
+"""The example scripts and the documentation's first commands print what the tutorial and the
+README quote of them; the quickstart draws its pictures."""
 import os
 import re
 import subprocess
@@ -78,3 +78,21 @@ def test_cmake_install_component(tmp_path):
                        env=dict(os.environ, PYTHONPATH=site))
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith(site) and p.stdout.split()[-1] in ("exited", "stuck", "failed")
+
+
+def tutorial_cli_runs():
+    """(command, quoted stdout) of the tutorial's sections 1 and 2: each ```sh block of one
+    `droptort` command followed, with only prose between, by the ```text block it printed."""
+    text = open(os.path.join(ROOT, "docs", "tutorial.md")).read()
+    text = text[:text.index("## 3.")] if "## 3." in text else text
+    pattern = r"```sh\n(droptort [^\n]+)\n```\n(?:(?!```).)*?```text\n(.*?)```"
+    return [(m.group(1).split()[1:], m.group(2)) for m in re.finditer(pattern, text, re.S)]
+
+
+def test_the_tutorial_commands_print_what_it_quotes(cli):
+    """Run in order in one folder (the search reads the generated medium), as a reader would."""
+    runs = tutorial_cli_runs()
+    assert [r[0][0] for r in runs] == ["generate", "simulate", "search"]
+    for args, quoted in runs:
+        p = cli(*args)
+        assert p.stdout.strip().splitlines() == quoted.strip().splitlines(), args
