@@ -5,10 +5,16 @@
 // BM_batch_*/threads:N: the batch kernel behind simulate_droplets, 200 starts per call (one
 // medium's droplets in the paper's sweep), on N TBB threads; wall time, so with 2 threads
 // ns_per_point_step is the cost per point-step of the pair of cores.
+// BM_divider: the floor under the kernel's divider-bound work, a square root and a division per
+// lane (the constraint's s = 0.5 - h / sqrt(len2)) on 16 independent AVX-512 vectors of 8
+// doubles, so that the divider's throughput and not its latency bounds it: ns_per_lane is the
+// time of one lane's square root and division at that rate. A step takes constraint_passes such
+// pairs per point (the constraints) and one more, plus a division, for the springs' forces.
 #include <benchmark/benchmark.h>
 
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -74,6 +80,48 @@ void run_batch(benchmark::State& state, double radius) {
     state.counters["droplets_per_s"] = benchmark::Counter(droplets, benchmark::Counter::kIsRate);
 }
 
+constexpr int kDividerLanes = 16 * 8;
+
+// 512-bit vectors as the AVX-512 kernel's (-mprefer-vector-width=512); clang takes no width in
+// the attribute, and its figure is not the one measured (the release build is GCC's).
+#if defined(__clang__)
+#define DROPTORT_BENCH_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl")))
+#else
+#define DROPTORT_BENCH_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
+#endif
+
+// Each lane's chain goes through out[i], so the loop cannot be folded away; the 1e-300 keeps the
+// argument where it starts.
+DROPTORT_BENCH_AVX512 void divide_rounds(
+    double* __restrict out, const double* __restrict a, const double* __restrict h, int rounds) {
+    for (int r = 0; r < rounds; ++r) {
+#pragma omp simd
+        for (int i = 0; i < kDividerLanes; ++i) out[i] += h[i] / std::sqrt(a[i] + out[i] * 1e-300);
+    }
+}
+
+void BM_divider(benchmark::State& state) {
+    if (!__builtin_cpu_supports("avx512f")) {
+        state.SkipWithError("needs a CPU with AVX-512");
+        return;
+    }
+    alignas(64) double a[kDividerLanes], h[kDividerLanes], out[kDividerLanes];
+    for (int i = 0; i < kDividerLanes; ++i) {
+        a[i] = 1e-4 * (1 + i % 7);
+        h[i] = 5e-3;
+        out[i] = 0.0;
+    }
+    constexpr int rounds = 10000;
+    double lanes = 0.0;
+    for (auto _ : state) {
+        divide_rounds(out, a, h, rounds);
+        benchmark::DoNotOptimize(out);
+        lanes += static_cast<double>(rounds) * kDividerLanes;
+    }
+    state.counters["ns_per_lane"] =
+        benchmark::Counter(lanes * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_kernel_45(benchmark::State& s) { run(s, 0.05, Broadphase::grid); }
 void BM_kernel_284(benchmark::State& s) { run(s, 0.02, Broadphase::grid); }
 void BM_bruteforce_45(benchmark::State& s) { run(s, 0.05, Broadphase::brute_force); }
@@ -82,6 +130,7 @@ void BM_bruteforce_284(benchmark::State& s) { run(s, 0.02, Broadphase::brute_for
 void BM_batch_45(benchmark::State& s) { run_batch(s, 0.05); }
 void BM_batch_284(benchmark::State& s) { run_batch(s, 0.02); }
 
+BENCHMARK(BM_divider)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_kernel_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_kernel_284)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_bruteforce_45)->Unit(benchmark::kMillisecond)->MinTime(2.0);
