@@ -61,9 +61,12 @@
 //   back in a function of their own (resolve_rows), whose chain GCC keeps in registers.
 // Tried and slower here: carrying the constraint's shared point in registers over lane
 // blocks of 8 or 16 (a serial chain too short to hide the divider's latency), splitting the
-// passes into a position loop and a velocity loop, 64 lanes, testing a point's candidates
-// eight at a time into a bit mask, and resolving contacts for eight flagged points at once
-// with vector arithmetic (the copying in and out costs more than the scalar divisions).
+// passes into a position loop and a velocity loop, 64 lanes (the constraint passes alone, timed
+// apart from the rest at 8, 16, 32 and 64 lanes: 2.3, 1.2, 0.77 and 1.1-1.2 ns per lane, spring
+// and pass, against BM_divider's 0.39: more lanes than 32 do not bring them nearer the divider's
+// rate), testing a point's candidates eight at a time into a bit mask, and resolving contacts
+// for eight flagged points at once with vector arithmetic (the copying in and out costs more
+// than the scalar divisions).
 // Nor, without copying, in place in the lanes: a point in exactly one entry of its lane's
 // list, pushed out to where it is in no other, resolved with resolve_point's expressions for
 // a block's 8 lanes at once (provably what resolve_point does there), took 96% of the scalar
