@@ -60,7 +60,9 @@
 // - every row's prefilter before any scalar resolution (kRowsAtOnce), the resolutions back to
 //   back in a function of their own (resolve_rows), whose chain GCC keeps in registers.
 // Tried and slower here: carrying the constraint's shared point in registers over lane
-// blocks of 8 or 16 (a serial chain too short to hide the divider's latency), splitting the
+// blocks of 8 or 16 (a serial chain too short to hide the divider's latency), or over all 32
+// lanes in 8-double vector types (the same bits, half the stores: 0.77 -> 0.86 ns per lane,
+// spring and pass, timed alone), splitting the
 // passes into a position loop and a velocity loop, 64 lanes (the constraint passes alone, timed
 // apart from the rest at 8, 16, 32 and 64 lanes: 2.3, 1.2, 0.77 and 1.1-1.2 ns per lane, spring
 // and pass, against BM_divider's 0.39: more lanes than 32 do not bring them nearer the divider's
