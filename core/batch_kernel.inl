@@ -47,7 +47,9 @@
 // first hit, 3 alternating rounds: 12.5 -> 14.6 ns), and an entry's x, y, r2 and r side by side
 // in one array (12.6 -> 13.1 ns). A flagged point meets 3.3 candidates and 1.03 hits on average
 // there, and a droplet's neighbouring points tend to meet the same candidate, so the branches of
-// the plain loop predict well.
+// the plain loop predict well. Resolving lane by lane, each lane's flagged rows in ring order,
+// instead of row by row was no faster (3 alternating rounds: 1.01-1.02 of the time at 45
+// grains, 1.00-1.02 at 284).
 // What changed for speed, each bit-identical by the rules above:
 // - pick instead of ?: on stored values: AVX2 had turned the constraint and spring loops'
 //   selects into masked stores, which held the constraint passes at a quarter of the
