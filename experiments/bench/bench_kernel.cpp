@@ -20,6 +20,7 @@
 
 #include "core/grain_grid.hpp"
 #include "core/media_generators.hpp"
+#include "core/simd_isa.hpp"
 #include "core/simulation.hpp"
 
 namespace {
@@ -101,7 +102,7 @@ DROPTORT_BENCH_AVX512 void divide_rounds(
 }
 
 void BM_divider(benchmark::State& state) {
-    if (!__builtin_cpu_supports("avx512f")) {
+    if (!simd_isa_supported(SimdIsa::avx512)) {  // the attribute's F, DQ and VL, as the kernel needs
         state.SkipWithError("needs a CPU with AVX-512");
         return;
     }

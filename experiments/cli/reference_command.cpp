@@ -44,7 +44,8 @@ void print_spec(const OptimizerSpec& s) {
     }
 }
 
-// A flag by its names; a positional argument by its name in capitals, as --help shows it.
+// A flag by its names; a positional argument by its name in capitals (its name in --help is
+// lower case: "name"), as the docs write a command's arguments.
 nlohmann::json option_json(const CLI::Option* o) {
     std::string flag;
     for (const std::string& n : o->get_lnames()) flag += (flag.empty() ? "--" : ", --") + n;

@@ -200,7 +200,12 @@ def test_the_executables_own_listing_reaches_the_pages_when_it_prints_one(tmp_pa
         pytest.skip("this droptort does not print `reference --json` yet")
     monkeypatch.setenv("DROPTORT_EXE", EXE)
     assert gen.main(["--out", str(tmp_path)]) == 0
-    assert missing(json.loads(p.stdout), generated(tmp_path)) == []
+    listing = json.loads(p.stdout)
+    assert missing(listing, generated(tmp_path)) == []
+    # the listing says which flags are required and which arguments positional
+    options = {(c["name"], o["flag"]): o for c in listing["commands"] for o in c["options"]}
+    assert options[("generate", "--out")]["required"] and not options[("search", "--out")]["required"]
+    assert options[("optimizers", "NAME")]["positional"] and not options[("optimizers", "--json")]["positional"]
 
 
 def html_sections(text):
