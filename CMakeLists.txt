@@ -121,6 +121,16 @@ else()
   endforeach()
 endif()
 
+# Lane loops ('#pragma omp simd'), as the batch kernel (core/CMakeLists.txt, which says why no
+# flag here changes a value) and BM_divider compile them: -fopenmp-simd without the OpenMP
+# runtime, -fno-trapping-math so that GCC if-converts their selects. clang at the debug
+# preset's -O1 does not vectorize every such loop and says so per loop: a missed optimisation in
+# a build that is not about speed, not a fault.
+set(DROPTORT_LANE_LOOP_FLAGS -fopenmp-simd -fno-trapping-math)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  list(APPEND DROPTORT_LANE_LOOP_FLAGS -Wno-pass-failed)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(search)

@@ -28,13 +28,7 @@ droptort_precompile(droptort_core)
 droptort_optimize_when_sanitized(droptort_core)
 set_source_files_properties(batch_kernel_sse2.cpp batch_kernel_avx2.cpp batch_kernel_avx512.cpp
                             PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-set(batch_kernel_flags -fopenmp-simd -fno-trapping-math)
-# clang at the debug preset's -O1 does not vectorize every '#pragma omp simd' loop and says so per
-# loop: a missed optimisation in a build that is not about speed, not a fault.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  list(APPEND batch_kernel_flags -Wno-pass-failed)
-endif()
-set_source_files_properties(batch_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags}")
-set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "${batch_kernel_flags};-mavx2")
+set_source_files_properties(batch_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "${DROPTORT_LANE_LOOP_FLAGS}")
+set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "${DROPTORT_LANE_LOOP_FLAGS};-mavx2")
 set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
-  "${batch_kernel_flags};-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mprefer-vector-width=512")
+  "${DROPTORT_LANE_LOOP_FLAGS};-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mprefer-vector-width=512")

@@ -1,11 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(droptort_bench bench_kernel.cpp)
 target_link_libraries(droptort_bench PRIVATE droptort_core benchmark::benchmark)
-# BM_divider's lane loop vectorized as the kernel's are (core/CMakeLists.txt: no flag changes a value).
-set(bench_kernel_flags -fopenmp-simd -fno-trapping-math)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  list(APPEND bench_kernel_flags -Wno-pass-failed)
-endif()
-set_source_files_properties(bench_kernel.cpp PROPERTIES COMPILE_OPTIONS "${bench_kernel_flags}")
+# BM_divider's lane loop vectorized as the kernel's are (CMakeLists.txt: DROPTORT_LANE_LOOP_FLAGS).
+set_source_files_properties(bench_kernel.cpp PROPERTIES COMPILE_OPTIONS "${DROPTORT_LANE_LOOP_FLAGS}")
 add_executable(droptort_bench_savings bench_savings.cpp)
 target_link_libraries(droptort_bench_savings PRIVATE droptort_search)
