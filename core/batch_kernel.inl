@@ -61,16 +61,15 @@
 //   flagged lane starts from its cell's candidate range;
 // - every row's prefilter before any scalar resolution (kRowsAtOnce), the resolutions back to
 //   back in a function of their own (resolve_rows), whose chain GCC keeps in registers.
-// Tried and slower here: carrying the constraint's shared point in registers over lane
-// blocks of 8 or 16 (a serial chain too short to hide the divider's latency), or over all 32
-// lanes in 8-double vector types (the same bits, half the stores: 0.77 -> 0.86 ns per lane,
-// spring and pass, timed alone), splitting the
-// passes into a position loop and a velocity loop, 64 lanes (the constraint passes alone, timed
-// apart from the rest at 8, 16, 32 and 64 lanes: 2.3, 1.2, 0.77 and 1.1-1.2 ns per lane, spring
-// and pass, against BM_divider's 0.39: more lanes than 32 do not bring them nearer the divider's
-// rate), testing a point's candidates eight at a time into a bit mask, and resolving contacts
-// for eight flagged points at once with vector arithmetic (the copying in and out costs more
-// than the scalar divisions).
+// Tried and slower here: carrying the constraint's shared point in registers over lane blocks of 8
+// or 16 (a serial chain too short to hide the divider's latency), or over all 32 lanes in 8-double
+// vector types (the same bits, half the stores: 0.77 -> 0.86 ns per lane, spring and pass, timed
+// alone), splitting the passes into a position loop and a velocity loop, 64 lanes (the constraint
+// passes alone, timed apart from the rest at 8, 16, 32 and 64 lanes: 2.3, 1.2, 0.77 and 1.1-1.2 ns
+// per lane, spring and pass, against BM_divider's 0.39: more lanes than 32 do not bring them nearer
+// the divider's rate), testing a point's candidates eight at a time into a bit mask, and resolving
+// contacts for eight flagged points at once with vector arithmetic (the copying in and out costs
+// more than the scalar divisions).
 // Nor, without copying, in place in the lanes: a point in exactly one entry of its lane's
 // list, pushed out to where it is in no other, resolved with resolve_point's expressions for
 // a block's 8 lanes at once (provably what resolve_point does there), took 96% of the scalar
@@ -396,14 +395,14 @@ __attribute__((noinline)) void resolve_rows(const BatchConstants& c, const Batch
 }
 
 // Collisions (collisions.cpp). A point that starts outside every candidate stays where it is
-// (nothing moves it between tests), so it needs no further work; only the lanes whose point
-// starts inside some grain resolve their GrainGrid candidates in list order, scalar, exactly
-// as resolve_point, after the prefilter of every row (resolve_rows). Which lanes those are is decided for all lanes at once, by the prefilter:
-// a point outside its lane's box, or inside an entry of its lane's list, is flagged; every
-// point resolve_point would move is (see rebuild_list), and a flagged point that is in no
-// grain just resolves nothing. The lists are plain rows of [entry * L + lane],
-// so the tests are vector loads and arithmetic, without gathers. A lane with a point outside
-// its box gets a new list after the phase, from the points where they are then.
+// (nothing moves it between tests), so it needs no further work; only the lanes whose point starts
+// inside some grain resolve their GrainGrid candidates in list order, scalar, exactly as
+// resolve_point, after the prefilter of every row (resolve_rows). Which lanes those are is decided
+// for all lanes at once, by the prefilter: a point outside its lane's box, or inside an entry of
+// its lane's list, is flagged; every point resolve_point would move is (see rebuild_list), and a
+// flagged point that is in no grain just resolves nothing. The lists are plain rows of
+// [entry * L + lane], so the tests are vector loads and arithmetic, without gathers. A lane with a
+// point outside its box gets a new list after the phase, from the points where they are then.
 template <int L, bool Mixed>
 void collisions(const BatchConstants& c, const BatchLanes& b) {
     // Mixed: the lanes' media may differ, each lane reads its own; otherwise all are lane 0's,
