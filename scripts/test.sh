@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds droptort and runs every test: the README's test command, and what CI runs.
 #   release: the suite (ctest; it also installs the library and builds examples/cpp against the
-#            install tree), then the Python package pip-installed into a venv (build/venv) and
-#            its tests (pytest, tests/python) run against that installed package;
-#   docs:    the documentation site built with warnings as errors, links checked (scripts/docs.sh);
+#            install tree);
+#   docs:    the documentation site built with warnings as errors, links checked (scripts/docs.sh),
+#            before the Python tests, which check its reference pages and need its Sphinx;
+#   python:  the Python package pip-installed into a venv (build/venv) and its tests (pytest,
+#            tests/python) run against that installed package;
 #   debug:   the suite under ASan + UBSan (clang), then every libFuzzer target briefly (5 s each).
 # All run even if one fails; each prints its own summary.
 set -euo pipefail
@@ -12,6 +14,7 @@ bash scripts/deps.sh
 status=0
 bash scripts/build.sh release
 ctest --preset release || status=1
+bash scripts/docs.sh || status=1
 # Python: the package as a user installs it (Debian's interpreter, whose numpy, scipy, pytest and
 # matplotlib the venv sees), then imported from another folder.
 rm -rf build/venv
@@ -23,7 +26,6 @@ else
   echo "test.sh: pip install of the Python package failed" >&2
   status=1
 fi
-bash scripts/docs.sh || status=1
 bash scripts/build.sh debug
 ctest --preset debug || status=1
 bash scripts/fuzz.sh 5 || status=1  # 5 s per target here (scripts/fuzz.sh alone: 8 s)

@@ -284,6 +284,7 @@ def test_every_flag_and_setting_of_the_executable_reaches_the_built_pages(tmp_pa
 
 
 def test_the_check_of_the_built_pages_catches_a_lost_flag_or_setting(tmp_path):
+    pytest.importorskip("docutils")  # the section ids are docutils' (scripts/deps.sh --docs)
     listing = sample()
     folder = tmp_path / "reference"
     folder.mkdir()
